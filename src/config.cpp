@@ -380,7 +380,7 @@ void check_travel(const UnitParams& p) {
   if (p.gas.static_load_N.has_value()) {
     const Kinematics sp = solve_kinematics(lm, 0.0, 0.0);
     const double area = 0.25 * kPi * p.cylinders.main_diameter_m * p.cylinders.main_diameter_m;
-    const double per_Pa = wheel_force_N(L, sp, area / sp.cos_theta3);
+    const double per_Pa = wheel_force_N(sp, area / sp.cos_theta3);
     if (!(per_Pa > 0.0)) {
       cross_fail(fmt::format(
           "gas.static_load = {}: at SP the gas pressure gives a wheel force of {:.6g} N/Pa, which must be > 0 "

@@ -1,6 +1,7 @@
 #include "isusim/cycle.h"
 
 #include <algorithm>
+#include <array>
 #include <boost/math/tools/roots.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
@@ -224,14 +225,17 @@ std::string_view event_name(EventType type) {
   return "crack";
 }
 
-Instant evaluate_instant(const UnitModel& m, const ValveState& previous, double t,
-                         std::optional<double> gas_temperature_K) {
-  Instant out;
+namespace {
+
+// One instant at sample time t_s (as reported) with the wheel state there,
+// written into `out` (no copies of the sample). The angles theta1..3 only if
+// asked: a cycle that keeps no samples never reads them.
+void evaluate_into(const UnitModel& m, const ValveState& previous, double t_s, const WheelState& wheel,
+                   const double* gas_temperature_K, bool with_angles, Instant& out) {
   CycleSample& s = out.sample;
-  s.t_s = t;
-  const WheelState wheel = wheel_state(m.motion, t);
+  s.t_s = t_s;
   s.W_D_m = wheel.displacement_m;
-  const Kinematics k = solve_kinematics(m.linkage, s.W_D_m, wheel.velocity_m_s);
+  const Kinematics k = solve_kinematics(m.linkage, s.W_D_m, wheel.velocity_m_s, with_angles);
   s.theta1_rad = k.theta1_rad;
   s.theta2_rad = k.theta2_rad;
   s.theta3_rad = k.theta3_rad;
@@ -242,15 +246,16 @@ Instant evaluate_instant(const UnitModel& m, const ValveState& previous, double 
 
   out.valve = update_valve(m.damper, previous, s.Q0_m3_s);
   const double sign = signed_of(out.valve.direction);
-  const DamperFlow flow = damper_flow(m.damper, std::fabs(s.Q0_m3_s), out.valve.direction, out.valve.opening_m);
+  const DamperFlow flow =
+      damper_flow_from_eta(m.damper, std::fabs(s.Q0_m3_s), out.valve.direction, out.valve.opening_m, out.valve.eta);
   s.Q1_m3_s = sign * flow.Q1_m3_s;
   s.Q3_m3_s = sign * flow.Q3_m3_s;
   s.s_dm_m = out.valve.opening_m;
   s.mode = out.valve.mode;
 
-  const GasPoint gas = gas_temperature_K && has_thermal_state(m.gas.gas)
-                            ? gas_state_at_temperature(m.gas, k.accumulator_displacement_m, *gas_temperature_K)
-                            : gas_state(m.gas, k.accumulator_displacement_m);
+  const GasPoint gas = gas_temperature_K != nullptr && has_thermal_state(m.gas.gas)
+                           ? gas_state_at_temperature(m.gas, k.accumulator_displacement_m, *gas_temperature_K)
+                           : gas_state(m.gas, k.accumulator_displacement_m);
   s.T_g_K = gas.temperature_K;
   const UnitForces f = unit_forces(m, k, gas.pressure_Pa, sign * flow.pressure_drop_Pa);
   s.p_g_Pa = f.gas_pressure_Pa;
@@ -259,6 +264,38 @@ Instant evaluate_instant(const UnitModel& m, const ValveState& previous, double 
   s.F_c_N = f.rod_force_N;
   s.F_w_N = f.wheel_force_N;
   s.F_w_undamped_N = f.wheel_force_undamped_N;
+}
+
+void start_summary(CycleSummary& sum, const CycleSample& s) {
+  sum.wheel_force_max_N = sum.wheel_force_min_N = s.F_w_N;
+  sum.flow_max_m3_s = sum.flow_min_m3_s = s.Q0_m3_s;
+  sum.damper_pressure_max_Pa = sum.damper_pressure_min_Pa = s.p_d_Pa;
+  sum.gas_pressure_max_Pa = s.p_g_Pa;
+  sum.gas_temperature_min_K = sum.gas_temperature_max_K = sum.gas_temperature_start_K = s.T_g_K;
+}
+
+void add_to_summary(CycleSummary& sum, const CycleSample& s, const ValveState& v) {
+  sum.wheel_force_max_N = std::max(sum.wheel_force_max_N, s.F_w_N);
+  sum.wheel_force_min_N = std::min(sum.wheel_force_min_N, s.F_w_N);
+  sum.flow_max_m3_s = std::max(sum.flow_max_m3_s, s.Q0_m3_s);
+  sum.flow_min_m3_s = std::min(sum.flow_min_m3_s, s.Q0_m3_s);
+  sum.damper_pressure_max_Pa = std::max(sum.damper_pressure_max_Pa, s.p_d_Pa);
+  sum.damper_pressure_min_Pa = std::min(sum.damper_pressure_min_Pa, s.p_d_Pa);
+  sum.gas_pressure_max_Pa = std::max(sum.gas_pressure_max_Pa, s.p_g_Pa);
+  sum.gas_temperature_min_K = std::min(sum.gas_temperature_min_K, s.T_g_K);
+  sum.gas_temperature_max_K = std::max(sum.gas_temperature_max_K, s.T_g_K);
+  sum.opening_max_m = std::max(sum.opening_max_m, s.s_dm_m);
+  sum.cracked = sum.cracked || s.s_dm_m > 0.0;
+  sum.choked = sum.choked || is_choked(v);
+}
+
+}  // namespace
+
+Instant evaluate_instant(const UnitModel& m, const ValveState& previous, double t,
+                         std::optional<double> gas_temperature_K) {
+  Instant out;
+  evaluate_into(m, previous, t, wheel_state(m.motion, t), gas_temperature_K ? &*gas_temperature_K : nullptr, true,
+                out);
   return out;
 }
 
@@ -273,11 +310,12 @@ CycleResult run_cycle(const UnitModel& m, const CycleOptions& options) {
   if (options.keep_samples) result.samples.reserve(static_cast<std::size_t>(N) + 1);
 
   // Settle the valve over the periods before the reported one.
+  UniformWheelMotion wheel(m.motion, dt);
   ValveState valve;
   const long first_reported = static_cast<long>(cycles - 1) * N;
   // Only the flow matters for the valve's memory: no pressures or forces here.
   for (long i = 0; i < first_reported; ++i) {
-    const WheelState w = wheel_state(m.motion, static_cast<double>(i) * dt);
+    const WheelState w = wheel.next();
     const Kinematics k = solve_kinematics(m.linkage, w.displacement_m, w.velocity_m_s, false);
     valve = update_valve(m.damper, valve, m.piston_area_m2 * k.piston_velocity_m_s);  // Eq. 16
   }
@@ -295,43 +333,26 @@ CycleResult run_cycle(const UnitModel& m, const CycleOptions& options) {
     sum.gas_periodicity_residual_K = std::fabs(gas_T.back() - gas_T.front());
   }
 
-  CycleSample prev;
-  ValveState prev_valve;
+  // Two instants, the present one and the one before, written in turn.
+  std::array<Instant, 2> instants;
   for (int j = 0; j <= N; ++j) {
+    Instant& now = instants[static_cast<std::size_t>(j & 1)];
+    const Instant& before = instants[static_cast<std::size_t>((j + 1) & 1)];
     const double t_local = j * dt;  // time within the reported period; the motion is periodic
-    const std::optional<double> T_gas =
-        thermal ? std::optional<double>(gas_T[static_cast<std::size_t>(j)]) : std::nullopt;
-    const Instant now = evaluate_instant(m, valve, static_cast<double>(first_reported + j) * dt, T_gas);
-    CycleSample s = now.sample;
-    s.t_s = t_local;
+    evaluate_into(m, j == 0 ? valve : before.valve, t_local, wheel.next(),
+                  thermal ? &gas_T[static_cast<std::size_t>(j)] : nullptr, options.keep_samples, now);
+    const CycleSample& s = now.sample;
     check_finite(s);
     if (j == 0) {
-      sum.wheel_force_max_N = sum.wheel_force_min_N = s.F_w_N;
-      sum.flow_max_m3_s = sum.flow_min_m3_s = s.Q0_m3_s;
-      sum.damper_pressure_max_Pa = sum.damper_pressure_min_Pa = s.p_d_Pa;
-      sum.gas_pressure_max_Pa = s.p_g_Pa;
-      sum.gas_temperature_min_K = sum.gas_temperature_max_K = sum.gas_temperature_start_K = s.T_g_K;
+      start_summary(sum, s);
     } else {
+      const CycleSample& prev = before.sample;
       sum.energy_J += 0.5 * (prev.F_w_N + s.F_w_N) * (s.W_D_m - prev.W_D_m);  // Eq. 25, trapezoidal
       sum.gas_energy_J += 0.5 * (prev.F_w_undamped_N + s.F_w_undamped_N) * (s.W_D_m - prev.W_D_m);
-      detect_events(m, prev_valve, now.valve, prev, s, result.events);
+      detect_events(m, before.valve, now.valve, prev, s, result.events);
     }
-    sum.wheel_force_max_N = std::max(sum.wheel_force_max_N, s.F_w_N);
-    sum.wheel_force_min_N = std::min(sum.wheel_force_min_N, s.F_w_N);
-    sum.flow_max_m3_s = std::max(sum.flow_max_m3_s, s.Q0_m3_s);
-    sum.flow_min_m3_s = std::min(sum.flow_min_m3_s, s.Q0_m3_s);
-    sum.damper_pressure_max_Pa = std::max(sum.damper_pressure_max_Pa, s.p_d_Pa);
-    sum.damper_pressure_min_Pa = std::min(sum.damper_pressure_min_Pa, s.p_d_Pa);
-    sum.gas_pressure_max_Pa = std::max(sum.gas_pressure_max_Pa, s.p_g_Pa);
-    sum.gas_temperature_min_K = std::min(sum.gas_temperature_min_K, s.T_g_K);
-    sum.gas_temperature_max_K = std::max(sum.gas_temperature_max_K, s.T_g_K);
-    sum.opening_max_m = std::max(sum.opening_max_m, s.s_dm_m);
-    sum.cracked = sum.cracked || s.s_dm_m > 0.0;
-    sum.choked = sum.choked || is_choked(now.valve);
+    add_to_summary(sum, s, now.valve);
     if (options.keep_samples) result.samples.push_back(s);
-    prev = s;
-    prev_valve = now.valve;
-    valve = now.valve;
   }
   return result;
 }

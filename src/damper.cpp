@@ -53,6 +53,11 @@ DamperModel make_damper(const DamperParams& damper, const SpringParams& spring) 
                       almen_K1(spring.outer_diameter_m / spring.inner_diameter_m) * d_o * d_o);
   m.spring_h_over_t = spring.cone_height_m / t;
   m.stack_thickness_m = spring.series * t;
+  m.inv_stack_thickness_per_m = 1.0 / m.stack_thickness_m;
+  for (std::size_t k = 0; k < 2; ++k) m.stack_scale_N[k] = m.stack_factor[k] * m.spring_scale_N;
+  m.inv_C1A1_m2 = 1.0 / m.C1A1_m2;
+  m.inv_C4A4_m2 = 1.0 / m.C4A4_m2;
+  for (std::size_t k = 0; k < 2; ++k) m.inv_C3_perimeter[k] = 1.0 / (damper.C3 * m.gap_perimeter_m[k]);
 
   // The paper's approximation: eta quadratic in s through s = 0, s_max/2, s_max.
   for (const Direction dir : {Direction::jounce, Direction::rebound}) {
@@ -62,6 +67,7 @@ DamperModel make_damper(const DamperParams& damper, const SpringParams& spring) 
     const double c2 = 2.0 * (e_max - 2.0 * e_half) / (h * h);
     const double c1 = (4.0 * e_half - e_max) / h;
     m.eta_quadratic[index_of(dir)] = {0.0, c1, c2};
+    m.eta_at_max[index_of(dir)] = flow_ratio_eta(m, dir, h);
     for (const Branch b : {Branch::loading, Branch::unloading}) {
       const double q = crack_flow_m3_s(m, dir, b);
       m.crack_flow_sq[index_of(dir)][index_of(b)] = q * q;
@@ -108,24 +114,78 @@ double spring_pressure_coef(const DamperModel& m, Direction dir, double s) {
 }
 
 DamperFlow damper_flow(const DamperModel& m, double Q, Direction dir, double s) {
+  return damper_flow_from_eta(m, Q, dir, s, s <= 0.0 ? 0.0 : flow_ratio_eta(m, dir, s));
+}
+
+DamperFlow damper_flow_from_eta(const DamperModel& m, double Q, Direction dir, double s, double eta) {
   DamperFlow f;
   const double rho = m.damper.oil_density_kg_m3;
   if (s <= 0.0) {
     // Closed valve, Eq. 19.
     f.Q1_m3_s = Q;
     f.Q3_m3_s = 0.0;
-    f.spring_pressure_Pa = spring_pressure_coef(m, dir, 0.0) * Q * Q;
+    f.spring_pressure_Pa = spring_pressure_coef_from_eta(m, dir, 0.0, 0.0) * Q * Q;
     f.pressure_drop_Pa = m.closed_coef * Q * Q;
     return f;
   }
-  const double eta = flow_ratio_eta(m, dir, s);
   f.Q1_m3_s = Q / (1.0 + eta);
   f.Q3_m3_s = Q - f.Q1_m3_s;
-  f.spring_pressure_Pa = spring_pressure_coef(m, dir, s) * Q * Q;
+  f.spring_pressure_Pa = spring_pressure_coef_from_eta(m, dir, s, eta) * Q * Q;
   const double u1 = f.Q1_m3_s / m.C1A1_m2;
   const double u2 = Q / m.C2A2_m2;
   f.pressure_drop_Pa = 0.5 * rho * (u1 * u1 + u2 * u2);  // Eq. 18, 24
   return f;
+}
+
+double spring_pressure_coef_from_eta(const DamperModel& m, Direction dir, double s, double eta) {
+  const double rho = m.damper.oil_density_kg_m3;
+  const double inv = 1.0 / (1.0 + eta);
+  if (m.damper.eta_model == EtaModel::quadratic) {
+    const auto& c = m.eta_quadratic[index_of(dir)];
+    const double r = (c[1] + c[2] * s) * m.inv_C3_perimeter[index_of(dir)] * inv;
+    return 0.5 * rho * r * r;
+  }
+  // rho/2 (1/(C1A1)^2 - eta^2/(C4A4)^2) / (1 + eta)^2, as spring_pressure_coef.
+  const double a = m.inv_C1A1_m2;
+  const double b = eta * m.inv_C4A4_m2;
+  return 0.5 * rho * inv * inv * (a * a - b * b);
+}
+
+GapCoefficient gap_coefficient(const DamperModel& m, Direction dir, double s) {
+  GapCoefficient g;
+  const double rho = m.damper.oil_density_kg_m3;
+  const std::size_t d = index_of(dir);
+  if (m.damper.eta_model == EtaModel::quadratic) {
+    // eta = c1 s + c2 s^2; c = rho/2 r^2 with r = (c1 + c2 s) / (C3 pi d (1 + eta)).
+    const auto& q = m.eta_quadratic[d];
+    g.eta = s * (q[1] + s * q[2]);
+    g.eta_slope = q[1] + 2.0 * q[2] * s;
+    const double inv = 1.0 / (1.0 + g.eta);
+    const double u = (q[1] + q[2] * s) * m.inv_C3_perimeter[d];
+    const double r = u * inv;
+    const double dr = (q[2] * m.inv_C3_perimeter[d] - r * g.eta_slope) * inv;
+    g.c = 0.5 * rho * r * r;
+    g.c_slope = rho * r * dr;
+    return g;
+  }
+  // Eq. 22 with x = C3 A3 = k s, b = C4 A4: eta = x b / (C1A1 sqrt(x^2 + b^2)),
+  // d eta/ds = k b^3 / (C1A1 (x^2 + b^2)^(3/2)).
+  const double k = m.damper.C3 * m.gap_perimeter_m[d];
+  const double x = k * s;
+  const double b = m.C4A4_m2;
+  const double inv_r = 1.0 / std::sqrt(x * x + b * b);
+  const double b_r = b * inv_r;
+  g.eta = x * b_r * m.inv_C1A1_m2;
+  g.eta_slope = k * b_r * b_r * b_r * m.inv_C1A1_m2;
+  // c = rho/2 (1/(C1A1)^2 - eta^2/(C4A4)^2) / (1 + eta)^2,
+  // dc/d eta = -rho (1/(C1A1)^2 + eta/(C4A4)^2) / (1 + eta)^3.
+  const double inv = 1.0 / (1.0 + g.eta);
+  const double a2 = m.inv_C1A1_m2 * m.inv_C1A1_m2;
+  const double b2 = m.inv_C4A4_m2 * m.inv_C4A4_m2;
+  const double inv2 = inv * inv;
+  g.c = 0.5 * rho * inv2 * (a2 - g.eta * g.eta * b2);
+  g.c_slope = -rho * inv2 * inv * (a2 + g.eta * b2) * g.eta_slope;
+  return g;
 }
 
 namespace {
@@ -133,75 +193,75 @@ namespace {
 // Stack force at opening s (Eq. 12, 13, 15) and its slope, from the constants.
 std::pair<double, double> stack_force_and_slope(const DamperModel& m, double s, Branch branch) {
   const double ht = m.spring_h_over_t;
-  const double st = (m.spring.pre_deflection_m + s) / m.stack_thickness_m;  // s/t of one spring
-  const double k = m.stack_factor[index_of(branch)] * m.spring_scale_N;
+  const double st = (m.spring.pre_deflection_m + s) * m.inv_stack_thickness_per_m;  // s/t of one spring
+  const double k = m.stack_scale_N[index_of(branch)];
   const double force = k * st * ((ht - st) * (ht - 0.5 * st) + 1.0);
-  const double slope = k / m.stack_thickness_m * (ht * ht - 3.0 * ht * st + 1.5 * st * st + 1.0);
+  const double slope = k * m.inv_stack_thickness_per_m * (ht * ht - 3.0 * ht * st + 1.5 * st * st + 1.0);
   return {force, slope};
-}
-
-// d eta / d s for the configured model.
-double eta_slope(const DamperModel& m, Direction dir, double s) {
-  if (m.damper.eta_model == EtaModel::quadratic) {
-    const auto& c = m.eta_quadratic[index_of(dir)];
-    return c[1] + 2.0 * c[2] * s;
-  }
-  const double k = m.damper.C3 * m.gap_perimeter_m[index_of(dir)];
-  const double x = k * s;
-  const double b = m.C4A4_m2;
-  const double r2 = x * x + b * b;
-  return k * b * b * b / (m.C1A1_m2 * r2 * std::sqrt(r2));
 }
 
 }  // namespace
 
+double stack_force_N(const DamperModel& m, double s, Branch branch) {
+  const double ht = m.spring_h_over_t;
+  const double st = (m.spring.pre_deflection_m + s) * m.inv_stack_thickness_per_m;
+  return m.stack_scale_N[index_of(branch)] * st * ((ht - st) * (ht - 0.5 * st) + 1.0);
+}
+
 double valve_balance_N(const DamperModel& m, double Q, Direction dir, Branch branch, double s) {
-  return stack_force_and_slope(m, s, branch).first -
+  return stack_force_N(m, s, branch) -
          m.pressure_area_m2[index_of(dir)] * spring_pressure_coef(m, dir, s) * Q * Q;
 }
 
 std::pair<double, double> valve_balance_and_slope(const DamperModel& m, double Q, Direction dir, Branch branch,
                                                   double s) {
   const auto [force, force_slope] = stack_force_and_slope(m, s, branch);
-  const double eta = flow_ratio_eta(m, dir, s);
-  const double inv = 1.0 / (1.0 + eta);
-  const double rho = m.damper.oil_density_kg_m3;
-  double c = 0;
-  double dc = 0;
-  if (m.damper.eta_model == EtaModel::quadratic) {
-    // c(s) = rho/2 r^2, r = (c1 + c2 s) / (C3 pi d (1 + eta)).
-    const auto& q = m.eta_quadratic[index_of(dir)];
-    const double k = m.damper.C3 * m.gap_perimeter_m[index_of(dir)];
-    const double r = (q[1] + q[2] * s) / k * inv;
-    const double dr = q[2] / k * inv - (q[1] + q[2] * s) / k * inv * inv * eta_slope(m, dir, s);
-    c = 0.5 * rho * r * r;
-    dc = rho * r * dr;
-  } else {
-    // c(s) = rho/2 (a^2 - b^2), a = 1/((1+eta) C1A1), b = eta/((1+eta) C4A4).
-    const double a = inv / m.C1A1_m2;
-    const double b = eta * inv / m.C4A4_m2;
-    c = 0.5 * rho * (a * a - b * b);
-    dc = rho * (a * (-inv * inv / m.C1A1_m2) - b * (inv * inv / m.C4A4_m2)) * eta_slope(m, dir, s);
-  }
+  const GapCoefficient g = gap_coefficient(m, dir, s);
   const double KQ2 = m.pressure_area_m2[index_of(dir)] * Q * Q;
-  return {force - KQ2 * c, force_slope - KQ2 * dc};
+  return {force - KQ2 * g.c, force_slope - KQ2 * g.c_slope};
 }
 
-// Newton's method converges quadratically: a last step below 2^-26 of the
-// opening leaves an error near 2^-52, i.e. full double precision.
-constexpr int kNewtonDigits = 27;
+// A Newton step below this fraction of the opening ends the iteration: the
+// error after it is of the order of its square (quadratic convergence), i.e.
+// about 2^-52 of the opening, full double precision.
+constexpr double kNewtonStepTolerance = 0x1p-26;
+constexpr int kNewtonMaxIterations = 60;
 
-double steady_opening_near_m(const DamperModel& m, double Q, Direction dir, Branch branch, double lo, double hi,
-                             double guess) {
-  std::uintmax_t iterations = 60;
-  const double s = boost::math::tools::newton_raphson_iterate(
-      [&](double x) { return valve_balance_and_slope(m, Q, dir, branch, x); }, guess, lo, hi,
-      kNewtonDigits, iterations);
-  // Newton stops on a small step; accept only a verified root, else the
-  // bracketed solver decides.
-  const bool converged = iterations < 60 && s >= lo && s <= hi &&
-                         std::fabs(valve_balance_N(m, Q, dir, branch, s)) <= 1e-9 * m.pre_load_N[index_of(branch)];
-  return converged ? s : steady_opening_in_m(m, Q, dir, branch, lo, hi);
+SteadyOpening steady_opening_near_m(const DamperModel& m, double Q, Direction dir, Branch branch, double lo, double hi,
+                                    double guess) {
+  const double KQ2 = m.pressure_area_m2[index_of(dir)] * Q * Q;
+  double s = std::fmin(std::fmax(guess, lo), hi);
+  for (int i = 0; i < kNewtonMaxIterations; ++i) {
+    const auto [force, force_slope] = stack_force_and_slope(m, s, branch);
+    const GapCoefficient gc = gap_coefficient(m, dir, s);
+    const double g = force - KQ2 * gc.c;
+    const double dg = force_slope - KQ2 * gc.c_slope;
+    if (g == 0.0) return {s, gc.eta};
+    // g increases with s: the evaluation shrinks the bracket.
+    if (g < 0.0) {
+      lo = s;
+    } else {
+      hi = s;
+    }
+    double next = s - g / dg;
+    if (!(next > lo && next < hi)) {
+      // Newton left the bracket (or dg <= 0): bisect; only a Newton step is
+      // accepted by its size, a bisection only once the bracket is closed.
+      next = 0.5 * (lo + hi);
+      if (!(next > lo && next < hi)) return {next, flow_ratio_eta(m, dir, next)};
+      s = next;
+      continue;
+    }
+    const double step = s - next;
+    if (std::fabs(step) <= kNewtonStepTolerance * next) {
+      // eta at the accepted opening to second order in the step (the step is
+      // below 2^-26 of s, so the neglected term is below eta'' s^2 2^-53).
+      return {next, gc.eta - gc.eta_slope * step};
+    }
+    s = next;
+  }
+  const double root = steady_opening_in_m(m, Q, dir, branch, lo, hi);
+  return {root, flow_ratio_eta(m, dir, root)};
 }
 
 double steady_opening_in_m(const DamperModel& m, double Q, Direction dir, Branch branch, double lo, double hi) {

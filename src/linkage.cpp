@@ -65,6 +65,8 @@ LinkageModel make_linkage(const LinkageParams& linkage, const CylinderParams& cy
   m.sin_arm_angle = std::sin(linkage.arm_angle_rad);
   m.cos_crank_angle = std::cos(linkage.crank_angle_rad);
   m.sin_crank_angle = std::sin(linkage.crank_angle_rad);
+  m.inv_arm_length = 1.0 / linkage.arm_length_m;
+  m.inv_rod_length = 1.0 / linkage.rod_length_m;
   m.piston_position_sp_m = solve_kinematics(m, 0.0, 0.0).piston_position_m;  // d_m(SP) = 0 exactly
   return m;
 }
@@ -73,7 +75,7 @@ Kinematics solve_kinematics(const LinkageModel& m, double W, double W_dot, bool 
   const LinkageParams& p = m.linkage;
   // Eq. 11: sin(alpha - theta1) = x, so theta2 = beta + (alpha - theta1) has
   // cos/sin from the angle sum with no further trigonometric calls.
-  const double x = (p.arm_length_m * m.sin_arm_angle - W) / p.arm_length_m;
+  const double x = m.sin_arm_angle - W * m.inv_arm_length;
   if (!(x > -1.0 && x < 1.0)) arm_angle_from_sp_rad(p, W);  // throws the reach error
   const double cx = std::sqrt(1.0 - x * x);
   Kinematics k;
@@ -82,7 +84,8 @@ Kinematics solve_kinematics(const LinkageModel& m, double W, double W_dot, bool 
     k.theta2_rad = p.arm_angle_rad + p.crank_angle_rad - k.theta1_rad;
   }
   k.cos_arm = cx;
-  k.theta1_dot_rad_s = W_dot / (p.arm_length_m * cx);
+  const double inv_lever = m.inv_arm_length / cx;  // 1 / (L1 cos(theta1 - alpha))
+  k.theta1_dot_rad_s = W_dot * inv_lever;
   k.cos_theta2 = m.cos_crank_angle * cx - m.sin_crank_angle * x;
   k.sin_theta2 = m.sin_crank_angle * cx + m.cos_crank_angle * x;
   // Eq. 2 with MODEL.md's Lambda, and the rod direction from the closure.
@@ -93,12 +96,15 @@ Kinematics solve_kinematics(const LinkageModel& m, double W, double W_dot, bool 
   if (!(radicand >= 0.0)) throw_cannot_close(p, p.crank_angle_rad + std::asin(x), W);
   const double dx = std::sqrt(radicand);
   k.piston_position_m = L2c + dx;
-  k.cos_theta3 = dx / p.rod_length_m;
-  k.sin_theta3 = dy / p.rod_length_m;
+  k.cos_theta3 = dx * m.inv_rod_length;
+  k.sin_theta3 = dy * m.inv_rod_length;
   if (with_angles) k.theta3_rad = std::atan2(dy, dx);  // Eq. 3
   k.piston_displacement_m = k.piston_position_m - m.piston_position_sp_m;
-  // Eq. 4 with tan(theta3) = dy / dx and theta2_dot = -theta1_dot.
-  k.piston_velocity_m_s = -p.crank_length_m * (dy / dx * k.cos_theta2 - k.sin_theta2) * k.theta1_dot_rad_s;
+  // Eq. 8: F_w / F_c = L2 sin(theta2 - theta3) / (L1 cos(theta1 - alpha)).
+  k.force_ratio = p.crank_length_m * (k.sin_theta2 * k.cos_theta3 - k.cos_theta2 * k.sin_theta3) * inv_lever;
+  // Eq. 4 with tan(theta3) = dy / dx and theta2_dot = -theta1_dot; by virtual
+  // work (F_w W_dot = F_c cos(theta3) v_m) it is v_m = (F_w/F_c) W_dot / cos(theta3).
+  k.piston_velocity_m_s = k.force_ratio * W_dot * p.rod_length_m / dx;
   k.accumulator_displacement_m = m.area_ratio * k.piston_displacement_m;  // Eq. 5 (corrected)
   k.accumulator_velocity_m_s = m.area_ratio * k.piston_velocity_m_s;
   return k;
@@ -125,6 +131,8 @@ Kinematics solve_kinematics_reference(const LinkageModel& m, double W, double W_
   k.sin_theta2 = std::sin(k.theta2_rad);
   k.cos_theta3 = std::cos(k.theta3_rad);
   k.sin_theta3 = std::sin(k.theta3_rad);
+  k.force_ratio = p.crank_length_m * std::sin(k.theta2_rad - k.theta3_rad) /
+                  (p.arm_length_m * std::cos(k.theta1_rad - p.arm_angle_rad));  // Eq. 8
   return k;
 }
 

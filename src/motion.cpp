@@ -34,4 +34,32 @@ double wheel_velocity_m_s(const WheelMotion& m, double t) {
   return m.amplitude_m * w * std::cos(w * t - m.phase_rad);
 }
 
+UniformWheelMotion::UniformWheelMotion(const WheelMotion& m, double dt_s, long first_index)
+    : m_(m), dt_s_(dt_s), omega_rad_s_(2.0 * kPi * m.frequency_Hz), index_(first_index) {
+  cos_step_ = std::cos(omega_rad_s_ * dt_s);
+  sin_step_ = std::sin(omega_rad_s_ * dt_s);
+  resync();
+}
+
+void UniformWheelMotion::resync() {
+  // The argument exactly as wheel_state forms it.
+  const double arg = omega_rad_s_ * (static_cast<double>(index_) * dt_s_) - m_.phase_rad;
+  cos_ = std::cos(arg);
+  sin_ = std::sin(arg);
+  until_resync_ = kResyncSteps;
+}
+
+WheelState UniformWheelMotion::next() {
+  if (until_resync_ == 0) resync();
+  const WheelState out{m_.amplitude_m * sin_ + m_.offset_m, m_.amplitude_m * omega_rad_s_ * cos_};
+  // Rotate by the step: (cos, sin)(a + w dt) from the angle sums.
+  const double c = cos_ * cos_step_ - sin_ * sin_step_;
+  const double s = sin_ * cos_step_ + cos_ * sin_step_;
+  cos_ = c;
+  sin_ = s;
+  ++index_;
+  --until_resync_;
+  return out;
+}
+
 }  // namespace isusim

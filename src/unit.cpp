@@ -21,16 +21,12 @@ double rod_force_N(const LinkageParams& p, const Kinematics& k, double F_p) {
     throw InputError(fmt::format(
         "rod angle {:.6g} deg with linkage.piston_friction = {:.6g}: the main piston would self-lock "
         "(cos(theta3) - mu |sin(theta3)| <= 0)",
-        k.theta3_rad * 180.0 / kPi, p.piston_friction));
+        std::atan2(k.sin_theta3, k.cos_theta3) * 180.0 / kPi, p.piston_friction));
   }
   return F_p / denom;
 }
 
-double wheel_force_N(const LinkageParams& p, const Kinematics& k, double F_c) {
-  // Eq. 8, with sin(theta2 - theta3) expanded and cos(theta1 - alpha) from the pose.
-  const double sin_23 = k.sin_theta2 * k.cos_theta3 - k.cos_theta2 * k.sin_theta3;
-  return F_c * p.crank_length_m * sin_23 / (p.arm_length_m * k.cos_arm);
-}
+double wheel_force_N(const Kinematics& k, double F_c) { return F_c * k.force_ratio; }  // Eq. 8
 
 UnitForces unit_forces(const UnitModel& m, const Kinematics& k, double p_g, double p_d) {
   UnitForces f;
@@ -40,9 +36,9 @@ UnitForces unit_forces(const UnitModel& m, const Kinematics& k, double p_g, doub
   f.piston_force_N = m.piston_area_m2 * f.pressure_Pa;
   const LinkageParams& lp = m.linkage.linkage;
   f.rod_force_N = rod_force_N(lp, k, f.piston_force_N);
-  f.wheel_force_N = wheel_force_N(lp, k, f.rod_force_N);
+  f.wheel_force_N = wheel_force_N(k, f.rod_force_N);
   const double F_c0 = m.piston_area_m2 * p_g / k.cos_theta3;  // no damper drop, no wall friction
-  f.wheel_force_undamped_N = wheel_force_N(lp, k, F_c0);
+  f.wheel_force_undamped_N = wheel_force_N(k, F_c0);
   return f;
 }
 
@@ -50,7 +46,7 @@ double charge_pressure_for_load_Pa(const LinkageModel& linkage, double piston_ar
   // The undamped force is linear in the gas pressure, and p_g = p_g0 at SP.
   const Kinematics sp = solve_kinematics(linkage, 0.0, 0.0);
   const double F_c_per_Pa = piston_area_m2 / sp.cos_theta3;
-  const double F_w_per_Pa = wheel_force_N(linkage.linkage, sp, F_c_per_Pa);
+  const double F_w_per_Pa = wheel_force_N(sp, F_c_per_Pa);
   if (!(F_w_per_Pa > 0.0)) {
     throw InputError(fmt::format(
         "gas.static_load = {:.6g} kN: the linkage at SP does not turn gas pressure into an upward wheel force "

@@ -12,17 +12,24 @@ ValveMode mode_for(Direction dir, ValveMode jounce_mode) {
   return static_cast<ValveMode>(static_cast<int>(jounce_mode) + 4);
 }
 
-// Labels the move from s_old to s_new, knowing which side (if any) was active.
-ValveState label(const DamperModel& m, Direction dir, double s_old, double s_new, int side) {
+// Labels the move from s_old to s_new, knowing which side (if any) was active;
+// eta_new = eta(s_new) and the previous change carry over for the next update.
+ValveState label(const DamperModel& m, Direction dir, double s_old, double s_new, double eta_new, int side,
+                 double previous_change) {
   ValveState out;
   out.direction = dir;
   out.opening_m = s_new;
   out.last_change_m = s_new - s_old;
+  out.change_before_m = previous_change;
+  out.eta = eta_new;
   if (s_new <= 0.0) {
     out.mode = ValveMode::closed;
+    out.opening_m = 0.0;
+    out.eta = 0.0;
   } else if (s_new >= m.max_opening_m) {
     out.opening_m = m.max_opening_m;
     out.last_change_m = m.max_opening_m - s_old;
+    out.eta = m.eta_at_max[index_of(dir)];
     out.mode = mode_for(dir, ValveMode::jounce_choked);
   } else if (s_new > s_old || side > 0) {
     out.mode = mode_for(dir, ValveMode::jounce_loading);
@@ -31,6 +38,7 @@ ValveState label(const DamperModel& m, Direction dir, double s_old, double s_new
   } else {
     out.mode = mode_for(dir, ValveMode::jounce_deadband);
   }
+  out.eta_opening_m = out.opening_m;
   return out;
 }
 
@@ -55,31 +63,40 @@ ValveState update_valve(const DamperModel& m, const ValveState& previous, double
   const Direction dir = direction_of(signed_flow);
   const double Q = std::fabs(signed_flow);
   // A reversal of the flow re-seats the edge that was open.
-  const double s_old = (dir == previous.direction) ? previous.opening_m : 0.0;
+  const bool same_edge = dir == previous.direction;
+  const double s_old = same_edge ? previous.opening_m : 0.0;
+  const double change = same_edge ? previous.last_change_m : 0.0;
 
   // Closed and below the cracking flow: g_load(0) = K c(0) (Q_cra^2 - Q^2) >= 0.
-  if (s_old <= 0.0 && Q * Q <= m.crack_flow_sq[index_of(dir)][0]) return label(m, dir, 0.0, 0.0, 0);
+  if (s_old <= 0.0 && Q * Q <= m.crack_flow_sq[index_of(dir)][0]) return label(m, dir, 0.0, 0.0, 0.0, 0, change);
 
   // g_branch(s) = F_comb,branch(s) - K dp_s(s, Q) increases with s, and
   // g_load < g_unload. So: g_load(s_old) < 0 -> the loading root lies above
   // s_old; g_unload(s_old) > 0 -> the unloading root lies below; else hold.
-  // The previous opening brackets the root and starts Newton's method.
-  if (valve_balance_N(m, Q, dir, Branch::loading, s_old) < 0.0) {
+  // Both share K c(s_old) Q^2, from the eta the state carries.
+  const double eta_old = s_old <= 0.0 ? 0.0
+                         : previous.eta_opening_m == s_old ? previous.eta
+                                                           : flow_ratio_eta(m, dir, s_old);
+  const double KQ2c = m.pressure_area_m2[index_of(dir)] * Q * Q * spring_pressure_coef_from_eta(m, dir, s_old, eta_old);
+  // The previous opening brackets the root; Newton's method starts where the
+  // last two changes carry the opening (second-order extrapolation: a smooth
+  // flow moves it smoothly).
+  const double predicted = 2.0 * change - (same_edge ? previous.change_before_m : 0.0);
+  if (stack_force_N(m, s_old, Branch::loading) - KQ2c < 0.0) {
     if (Q * Q >= m.choke_flow_sq[index_of(dir)][0]) {  // g_load(s_max) <= 0
-      return label(m, dir, s_old, m.max_opening_m, +1);  // choked
+      return label(m, dir, s_old, m.max_opening_m, 0.0, +1, change);  // choked
     }
-    // Start where the last change would carry the opening (a smooth flow moves it smoothly).
-    const double guess = std::min(s_old + std::max(previous.last_change_m, 0.0), m.max_opening_m);
-    const double s = steady_opening_near_m(m, Q, dir, Branch::loading, s_old, m.max_opening_m, guess);
-    return label(m, dir, s_old, s, +1);
+    const double guess = s_old + std::max(predicted, 0.0);
+    const SteadyOpening r = steady_opening_near_m(m, Q, dir, Branch::loading, s_old, m.max_opening_m, guess);
+    return label(m, dir, s_old, r.opening_m, r.eta, +1, change);
   }
-  if (s_old > 0.0 && valve_balance_N(m, Q, dir, Branch::unloading, s_old) > 0.0) {
-    if (Q * Q <= m.crack_flow_sq[index_of(dir)][1]) return label(m, dir, s_old, 0.0, -1);  // reseated
-    const double guess = std::max(s_old + std::min(previous.last_change_m, 0.0), 0.0);
-    const double s = steady_opening_near_m(m, Q, dir, Branch::unloading, 0.0, s_old, guess);
-    return label(m, dir, s_old, s, -1);
+  if (s_old > 0.0 && stack_force_N(m, s_old, Branch::unloading) - KQ2c > 0.0) {
+    if (Q * Q <= m.crack_flow_sq[index_of(dir)][1]) return label(m, dir, s_old, 0.0, 0.0, -1, change);  // reseated
+    const double guess = s_old + std::min(predicted, 0.0);
+    const SteadyOpening r = steady_opening_near_m(m, Q, dir, Branch::unloading, 0.0, s_old, guess);
+    return label(m, dir, s_old, r.opening_m, r.eta, -1, change);
   }
-  return label(m, dir, s_old, s_old, 0);
+  return label(m, dir, s_old, s_old, eta_old, 0, change);
 }
 
 ValveState update_valve_reference(const DamperModel& m, const ValveState& previous, double signed_flow) {
@@ -90,7 +107,7 @@ ValveState update_valve_reference(const DamperModel& m, const ValveState& previo
   const double s_unload = steady_opening_m(m, Q, dir, Branch::unloading);
   const double s_new = std::clamp(s_old, s_load, s_unload);
   const int side = s_new == s_load && s_new > s_old ? +1 : (s_new == s_unload && s_new < s_old ? -1 : 0);
-  return label(m, dir, s_old, s_new, side);
+  return label(m, dir, s_old, s_new, s_new > 0.0 ? flow_ratio_eta(m, dir, s_new) : 0.0, side, 0.0);
 }
 
 }  // namespace isusim

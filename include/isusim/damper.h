@@ -42,6 +42,13 @@ struct DamperModel {
   std::array<double, 2> stack_factor{};     ///< n_p / mu_comb, [loading, unloading]
   std::array<std::array<double, 2>, 2> crack_flow_sq{};  ///< Q_cra^2 [direction][branch]
   std::array<std::array<double, 2>, 2> choke_flow_sq{};  ///< Q_cho^2 [direction][branch]
+  // Reciprocals, so that the valve's inner loop multiplies instead of dividing.
+  double inv_C1A1_m2 = 0;             ///< 1 / (C1 A1)
+  double inv_C4A4_m2 = 0;             ///< 1 / (C4 A4)
+  std::array<double, 2> inv_C3_perimeter{};  ///< 1 / (C3 A3/s), [jounce, rebound]
+  std::array<double, 2> eta_at_max{};        ///< eta(s_max), [jounce, rebound]
+  double inv_stack_thickness_per_m = 0;      ///< 1 / (n_s t)
+  std::array<double, 2> stack_scale_N{};     ///< stack_factor * spring_scale_N, [loading, unloading]
 };
 
 /// Builds the damper constants. Parameters must be validated.
@@ -73,6 +80,24 @@ DamperFlow damper_flow(const DamperModel& m, double flow_m3_s, Direction dir, do
 /// Spring-gap pressure per flow squared, dp_s = c(s) Q^2; c(0) is the orifice's rho/2/(C1A1)^2.
 double spring_pressure_coef(const DamperModel& m, Direction dir, double opening_m);
 
+/// What the valve's root finding and the flows need at one opening, from one
+/// square root (exact eta) or none (quadratic eta): eta, the spring-gap
+/// coefficient c = dp_s / Q^2 and their slopes in s.
+struct GapCoefficient {
+  double eta = 0;        ///< Q3/Q1 (Eq. 22)
+  double eta_slope = 0;  ///< d eta / ds, 1/m
+  double c = 0;          ///< dp_s / Q^2 (Eq. 23), Pa s^2/m^6; equals spring_pressure_coef
+  double c_slope = 0;    ///< dc / ds
+};
+GapCoefficient gap_coefficient(const DamperModel& m, Direction dir, double opening_m);
+
+/// c(s) = dp_s / Q^2 from eta(s) already known at that opening (no square root).
+double spring_pressure_coef_from_eta(const DamperModel& m, Direction dir, double opening_m, double eta);
+
+/// Flows and pressures at flow magnitude Q, opening s and eta(s) already known
+/// (as the valve state carries it): the same as damper_flow without evaluating Eq. 22.
+DamperFlow damper_flow_from_eta(const DamperModel& m, double flow_m3_s, Direction dir, double opening_m, double eta);
+
 /// Steady opening on a branch at flow magnitude Q: the root of
 /// F_comb,branch(s_pre + s) = K dp_s(s, Q) on [0, s_max] (0 if the springs hold
 /// at s = 0, s_max if the pressure wins at s_max). Bracketed (TOMS 748).
@@ -83,6 +108,9 @@ double steady_opening_m(const DamperModel& m, double flow_m3_s, Direction dir, B
 double steady_opening_in_m(const DamperModel& m, double flow_m3_s, Direction dir, Branch branch, double lo,
                            double hi);
 
+/// Stack force F_comb,branch(s_pre + s) at valve opening s (Eq. 12-15), N.
+double stack_force_N(const DamperModel& m, double opening_m, Branch branch);
+
 /// Balance g(s) = F_comb,branch(s_pre + s) - K dp_s(s, Q), N; increasing in s.
 double valve_balance_N(const DamperModel& m, double flow_m3_s, Direction dir, Branch branch, double opening_m);
 
@@ -90,12 +118,23 @@ double valve_balance_N(const DamperModel& m, double flow_m3_s, Direction dir, Br
 std::pair<double, double> valve_balance_and_slope(const DamperModel& m, double flow_m3_s, Direction dir, Branch branch,
                                                   double opening_m);
 
+/// A steady opening with eta there.
+struct SteadyOpening {
+  double opening_m = 0;
+  double eta = 0;  ///< eta(opening_m)
+};
+
 /// The steady opening in [lo, hi] by Newton's method safeguarded by the
-/// bracket (Boost newton_raphson_iterate), started from `guess`: the valve's
-/// previous opening, a few iterations from the root. Same root as
-/// steady_opening_in_m to round-off. The caller guarantees the sign change.
-double steady_opening_near_m(const DamperModel& m, double flow_m3_s, Direction dir, Branch branch, double lo,
-                             double hi, double guess);
+/// bracket (a step that leaves the bracket, which shrinks with the sign of each
+/// evaluation, is replaced by bisection), started from `guess`: the valve's
+/// extrapolated opening, one or two iterations from the root. It stops when a
+/// step is below 2^-26 of the opening: the step's error is then of the order
+/// of its square, i.e. full double precision, and the root is not evaluated
+/// again (eta there from the last slope). Same root as steady_opening_in_m to
+/// round-off; falls back to it after 60 iterations. The caller guarantees the
+/// sign change, g(lo) < 0 < g(hi).
+SteadyOpening steady_opening_near_m(const DamperModel& m, double flow_m3_s, Direction dir, Branch branch, double lo,
+                                    double hi, double guess);
 
 /// Cracking (loading) or reseating (unloading) flow: C1 A1 sqrt(2 F_pre / (rho K)).
 double crack_flow_m3_s(const DamperModel& m, Direction dir, Branch branch = Branch::loading);

@@ -20,6 +20,8 @@ struct LinkageModel {
   double sin_arm_angle = 0;         ///< sin(alpha)
   double cos_crank_angle = 1;       ///< cos(beta)
   double sin_crank_angle = 0;       ///< sin(beta)
+  double inv_arm_length = 0;        ///< 1 / L1
+  double inv_rod_length = 0;        ///< 1 / L3
 };
 
 /// Pose and rates of the mechanism at one wheel position.
@@ -40,6 +42,8 @@ struct Kinematics {
   double sin_theta2 = 0;
   double cos_theta3 = 1;  ///< (d1 - L2 cos theta2) / L3
   double sin_theta3 = 0;  ///< (H - L2 sin theta2) / L3
+  /// Rod-to-wheel force ratio of Eq. 8, F_w / F_c = L2 sin(theta2 - theta3) / (L1 cos(theta1 - alpha)).
+  double force_ratio = 0;
 };
 
 /// Arm angle from SP for a wheel displacement (Eq. 11), in rad.

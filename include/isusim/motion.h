@@ -34,4 +34,30 @@ struct WheelState {
 WheelState wheel_state(const WheelMotion& m, double t_s);
 double wheel_velocity_m_s(const WheelMotion& m, double t_s);
 
+/// The wheel state at the uniform instants t_i = i dt, i = first, first + 1, ...
+/// (a cycle's samples) without a sine and cosine per instant: the phasor
+/// (cos, sin) of Eq. 9 is turned by the constant step angle w dt, and set
+/// afresh from the exact argument every kResyncSteps instants, so that the
+/// rounding of the rotations never accumulates beyond a few dozen ulp of the
+/// amplitude (tests/test_linkage.cpp measures it against wheel_state).
+class UniformWheelMotion {
+ public:
+  static constexpr long kResyncSteps = 64;
+  UniformWheelMotion(const WheelMotion& m, double dt_s, long first_index = 0);
+  /// The state at t_i of the current index i, then i += 1.
+  WheelState next();
+
+ private:
+  void resync();
+  WheelMotion m_;
+  double dt_s_ = 0;
+  double omega_rad_s_ = 0;
+  double cos_step_ = 1;
+  double sin_step_ = 0;
+  long index_ = 0;
+  long until_resync_ = 0;
+  double cos_ = 1;  ///< cos(w t_i - phi)
+  double sin_ = 0;  ///< sin(w t_i - phi)
+};
+
 }  // namespace isusim

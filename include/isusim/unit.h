@@ -41,7 +41,7 @@ struct UnitForces {
 double rod_force_N(const LinkageParams& p, const Kinematics& k, double piston_force_N);
 
 /// Wheel normal force from the rod force (Eq. 8): F_c L2 sin(theta2 - theta3) / (L1 cos(theta1 - alpha)).
-double wheel_force_N(const LinkageParams& p, const Kinematics& k, double rod_force_N);
+double wheel_force_N(const Kinematics& k, double rod_force_N);
 
 /// Forces for a kinematic state, a gas pressure and a signed damper drop.
 UnitForces unit_forces(const UnitModel& m, const Kinematics& k, double gas_pressure_Pa, double damper_pressure_Pa);

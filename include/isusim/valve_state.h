@@ -37,6 +37,12 @@ struct ValveState {
   Direction direction = Direction::jounce; ///< edge that is open (jounce at zero flow)
   ValveMode mode = ValveMode::closed;
   double last_change_m = 0.0;              ///< opening change of the last update (a start for the next root)
+  double change_before_m = 0.0;            ///< the change of the update before (for a second-order start)
+  // eta at the opening, kept so that neither the next update nor the flows
+  // evaluate Eq. 22 again; it belongs to `eta_opening_m` and is ignored (and
+  // recomputed) if the opening was set by other means.
+  double eta = 0.0;
+  double eta_opening_m = 0.0;
 };
 
 /// Direction of a signed flow (jounce at zero).
