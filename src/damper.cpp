@@ -168,23 +168,24 @@ GapCoefficient gap_coefficient(const DamperModel& m, Direction dir, double s) {
     g.c_slope = rho * r * dr;
     return g;
   }
-  // Eq. 22 with x = C3 A3 = k s, b = C4 A4: eta = x b / (C1A1 sqrt(x^2 + b^2)),
-  // d eta/ds = k b^3 / (C1A1 (x^2 + b^2)^(3/2)).
+  // Eq. 22 with x = C3 A3 = k s, b = C4 A4 and R = sqrt(x^2 + b^2):
+  // eta = x b / (C1A1 R). Then (1 + eta) C1A1 R = D = C1A1 R + x b, and the gap
+  // drop rho/2 ((1/C1A1)^2 - (eta/C4A4)^2) / (1 + eta)^2 reduces to
+  // c = rho/2 (b / D)^2; with D' = k (C1A1 x / R + b), c' = -rho b^2 D' / D^3.
+  // 1/R and 1/D come from one division, 1/(R D).
   const double k = m.damper.C3 * m.gap_perimeter_m[d];
   const double x = k * s;
   const double b = m.C4A4_m2;
-  const double inv_r = 1.0 / std::sqrt(x * x + b * b);
-  const double b_r = b * inv_r;
-  g.eta = x * b_r * m.inv_C1A1_m2;
-  g.eta_slope = k * b_r * b_r * b_r * m.inv_C1A1_m2;
-  // c = rho/2 (1/(C1A1)^2 - eta^2/(C4A4)^2) / (1 + eta)^2,
-  // dc/d eta = -rho (1/(C1A1)^2 + eta/(C4A4)^2) / (1 + eta)^3.
-  const double inv = 1.0 / (1.0 + g.eta);
-  const double a2 = m.inv_C1A1_m2 * m.inv_C1A1_m2;
-  const double b2 = m.inv_C4A4_m2 * m.inv_C4A4_m2;
-  const double inv2 = inv * inv;
-  g.c = 0.5 * rho * inv2 * (a2 - g.eta * g.eta * b2);
-  g.c_slope = -rho * inv2 * inv * (a2 + g.eta * b2) * g.eta_slope;
+  const double R = std::sqrt(x * x + b * b);
+  const double D = m.C1A1_m2 * R + x * b;
+  const double inv_RD = 1.0 / (R * D);
+  const double inv_R = D * inv_RD;
+  const double b_D = b * R * inv_RD;  // b / D
+  const double b_R = b * inv_R;
+  g.eta = x * b_R * m.inv_C1A1_m2;
+  g.eta_slope = k * b_R * b_R * b_R * m.inv_C1A1_m2;
+  g.c = 0.5 * rho * b_D * b_D;
+  g.c_slope = -rho * b_D * b_D * k * (m.C1A1_m2 * x * inv_R + b) * R * inv_RD;
   return g;
 }
 

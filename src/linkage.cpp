@@ -78,36 +78,42 @@ Kinematics solve_kinematics(const LinkageModel& m, double W, double W_dot, bool 
   const double x = m.sin_arm_angle - W * m.inv_arm_length;
   if (!(x > -1.0 && x < 1.0)) arm_angle_from_sp_rad(p, W);  // throws the reach error
   const double cx = std::sqrt(1.0 - x * x);
-  Kinematics k;
-  if (with_angles) {
-    k.theta1_rad = p.arm_angle_rad - std::asin(x);
-    k.theta2_rad = p.arm_angle_rad + p.crank_angle_rad - k.theta1_rad;
-  }
-  k.cos_arm = cx;
   const double inv_lever = m.inv_arm_length / cx;  // 1 / (L1 cos(theta1 - alpha))
-  k.theta1_dot_rad_s = W_dot * inv_lever;
-  k.cos_theta2 = m.cos_crank_angle * cx - m.sin_crank_angle * x;
-  k.sin_theta2 = m.sin_crank_angle * cx + m.cos_crank_angle * x;
+  const double cos2 = m.cos_crank_angle * cx - m.sin_crank_angle * x;
+  const double sin2 = m.sin_crank_angle * cx + m.cos_crank_angle * x;
   // Eq. 2 with MODEL.md's Lambda, and the rod direction from the closure.
-  const double L2c = p.crank_length_m * k.cos_theta2;
-  const double L2s = p.crank_length_m * k.sin_theta2;
-  const double dy = p.pin_offset_m - L2s;
+  const double dy = p.pin_offset_m - p.crank_length_m * sin2;
   const double radicand = p.rod_length_m * p.rod_length_m - dy * dy;  // = (L2 cos)^2 - Lambda
   if (!(radicand >= 0.0)) throw_cannot_close(p, p.crank_angle_rad + std::asin(x), W);
   const double dx = std::sqrt(radicand);
-  k.piston_position_m = L2c + dx;
-  k.cos_theta3 = dx * m.inv_rod_length;
-  k.sin_theta3 = dy * m.inv_rod_length;
-  if (with_angles) k.theta3_rad = std::atan2(dy, dx);  // Eq. 3
-  k.piston_displacement_m = k.piston_position_m - m.piston_position_sp_m;
+  const double d1 = p.crank_length_m * cos2 + dx;
+  const double cos3 = dx * m.inv_rod_length;
+  const double sin3 = dy * m.inv_rod_length;
   // Eq. 8: F_w / F_c = L2 sin(theta2 - theta3) / (L1 cos(theta1 - alpha)).
-  k.force_ratio = p.crank_length_m * (k.sin_theta2 * k.cos_theta3 - k.cos_theta2 * k.sin_theta3) * inv_lever;
+  const double ratio = p.crank_length_m * (sin2 * cos3 - cos2 * sin3) * inv_lever;
   // Eq. 4 with tan(theta3) = dy / dx and theta2_dot = -theta1_dot; by virtual
   // work (F_w W_dot = F_c cos(theta3) v_m) it is v_m = (F_w/F_c) W_dot / cos(theta3).
-  k.piston_velocity_m_s = k.force_ratio * W_dot * p.rod_length_m / dx;
-  k.accumulator_displacement_m = m.area_ratio * k.piston_displacement_m;  // Eq. 5 (corrected)
-  k.accumulator_velocity_m_s = m.area_ratio * k.piston_velocity_m_s;
-  return k;
+  const double v_m = ratio * W_dot * p.rod_length_m / dx;
+  const double d_m = d1 - m.piston_position_sp_m;
+  // Every member written once (no zeroing of the whole struct first).
+  const double theta1 = with_angles ? p.arm_angle_rad - std::asin(x) : 0.0;
+  return Kinematics{
+      .theta1_rad = theta1,
+      .theta1_dot_rad_s = W_dot * inv_lever,
+      .theta2_rad = with_angles ? p.arm_angle_rad + p.crank_angle_rad - theta1 : 0.0,
+      .theta3_rad = with_angles ? std::atan2(dy, dx) : 0.0,  // Eq. 3
+      .piston_position_m = d1,
+      .piston_displacement_m = d_m,
+      .piston_velocity_m_s = v_m,
+      .accumulator_displacement_m = m.area_ratio * d_m,  // Eq. 5 (corrected)
+      .accumulator_velocity_m_s = m.area_ratio * v_m,
+      .cos_arm = cx,
+      .cos_theta2 = cos2,
+      .sin_theta2 = sin2,
+      .cos_theta3 = cos3,
+      .sin_theta3 = sin3,
+      .force_ratio = ratio,
+  };
 }
 
 Kinematics solve_kinematics_reference(const LinkageModel& m, double W, double W_dot) {

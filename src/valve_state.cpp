@@ -13,14 +13,13 @@ ValveMode mode_for(Direction dir, ValveMode jounce_mode) {
 }
 
 // Labels the move from s_old to s_new, knowing which side (if any) was active;
-// eta_new = eta(s_new) and the previous change carry over for the next update.
+// eta_new = eta(s_new); the history of changes moves on by one.
 ValveState label(const DamperModel& m, Direction dir, double s_old, double s_new, double eta_new, int side,
-                 double previous_change) {
+                 const std::array<double, 4>& changes) {
   ValveState out;
   out.direction = dir;
   out.opening_m = s_new;
-  out.last_change_m = s_new - s_old;
-  out.change_before_m = previous_change;
+  out.changes_m = {s_new - s_old, changes[0], changes[1], changes[2]};
   out.eta = eta_new;
   if (s_new <= 0.0) {
     out.mode = ValveMode::closed;
@@ -28,7 +27,7 @@ ValveState label(const DamperModel& m, Direction dir, double s_old, double s_new
     out.eta = 0.0;
   } else if (s_new >= m.max_opening_m) {
     out.opening_m = m.max_opening_m;
-    out.last_change_m = m.max_opening_m - s_old;
+    out.changes_m[0] = m.max_opening_m - s_old;
     out.eta = m.eta_at_max[index_of(dir)];
     out.mode = mode_for(dir, ValveMode::jounce_choked);
   } else if (s_new > s_old || side > 0) {
@@ -65,10 +64,10 @@ ValveState update_valve(const DamperModel& m, const ValveState& previous, double
   // A reversal of the flow re-seats the edge that was open.
   const bool same_edge = dir == previous.direction;
   const double s_old = same_edge ? previous.opening_m : 0.0;
-  const double change = same_edge ? previous.last_change_m : 0.0;
+  const std::array<double, 4> changes = same_edge ? previous.changes_m : std::array<double, 4>{};
 
   // Closed and below the cracking flow: g_load(0) = K c(0) (Q_cra^2 - Q^2) >= 0.
-  if (s_old <= 0.0 && Q * Q <= m.crack_flow_sq[index_of(dir)][0]) return label(m, dir, 0.0, 0.0, 0.0, 0, change);
+  if (s_old <= 0.0 && Q * Q <= m.crack_flow_sq[index_of(dir)][0]) return label(m, dir, 0.0, 0.0, 0.0, 0, changes);
 
   // g_branch(s) = F_comb,branch(s) - K dp_s(s, Q) increases with s, and
   // g_load < g_unload. So: g_load(s_old) < 0 -> the loading root lies above
@@ -79,24 +78,24 @@ ValveState update_valve(const DamperModel& m, const ValveState& previous, double
                                                            : flow_ratio_eta(m, dir, s_old);
   const double KQ2c = m.pressure_area_m2[index_of(dir)] * Q * Q * spring_pressure_coef_from_eta(m, dir, s_old, eta_old);
   // The previous opening brackets the root; Newton's method starts where the
-  // last two changes carry the opening (second-order extrapolation: a smooth
-  // flow moves it smoothly).
-  const double predicted = 2.0 * change - (same_edge ? previous.change_before_m : 0.0);
+  // last four changes carry the opening (fourth-order extrapolation: in a
+  // cycle the start is then within 1e-10 of the root, one Newton step).
+  const double predicted = 4.0 * changes[0] - 6.0 * changes[1] + 4.0 * changes[2] - changes[3];
   if (stack_force_N(m, s_old, Branch::loading) - KQ2c < 0.0) {
     if (Q * Q >= m.choke_flow_sq[index_of(dir)][0]) {  // g_load(s_max) <= 0
-      return label(m, dir, s_old, m.max_opening_m, 0.0, +1, change);  // choked
+      return label(m, dir, s_old, m.max_opening_m, 0.0, +1, changes);  // choked
     }
     const double guess = s_old + std::max(predicted, 0.0);
     const SteadyOpening r = steady_opening_near_m(m, Q, dir, Branch::loading, s_old, m.max_opening_m, guess);
-    return label(m, dir, s_old, r.opening_m, r.eta, +1, change);
+    return label(m, dir, s_old, r.opening_m, r.eta, +1, changes);
   }
   if (s_old > 0.0 && stack_force_N(m, s_old, Branch::unloading) - KQ2c > 0.0) {
-    if (Q * Q <= m.crack_flow_sq[index_of(dir)][1]) return label(m, dir, s_old, 0.0, 0.0, -1, change);  // reseated
+    if (Q * Q <= m.crack_flow_sq[index_of(dir)][1]) return label(m, dir, s_old, 0.0, 0.0, -1, changes);  // reseated
     const double guess = s_old + std::min(predicted, 0.0);
     const SteadyOpening r = steady_opening_near_m(m, Q, dir, Branch::unloading, 0.0, s_old, guess);
-    return label(m, dir, s_old, r.opening_m, r.eta, -1, change);
+    return label(m, dir, s_old, r.opening_m, r.eta, -1, changes);
   }
-  return label(m, dir, s_old, s_old, eta_old, 0, change);
+  return label(m, dir, s_old, s_old, eta_old, 0, changes);
 }
 
 ValveState update_valve_reference(const DamperModel& m, const ValveState& previous, double signed_flow) {
@@ -107,7 +106,7 @@ ValveState update_valve_reference(const DamperModel& m, const ValveState& previo
   const double s_unload = steady_opening_m(m, Q, dir, Branch::unloading);
   const double s_new = std::clamp(s_old, s_load, s_unload);
   const int side = s_new == s_load && s_new > s_old ? +1 : (s_new == s_unload && s_new < s_old ? -1 : 0);
-  return label(m, dir, s_old, s_new, s_new > 0.0 ? flow_ratio_eta(m, dir, s_new) : 0.0, side, 0.0);
+  return label(m, dir, s_old, s_new, s_new > 0.0 ? flow_ratio_eta(m, dir, s_new) : 0.0, side, {});
 }
 
 }  // namespace isusim

@@ -8,6 +8,7 @@
 // zero first (the other edge of the springs opens).
 #pragma once
 
+#include <array>
 #include <string_view>
 
 #include "isusim/conventions.h"
@@ -36,8 +37,10 @@ struct ValveState {
   double opening_m = 0.0;                  ///< s_dm, 0 <= s <= s_max
   Direction direction = Direction::jounce; ///< edge that is open (jounce at zero flow)
   ValveMode mode = ValveMode::closed;
-  double last_change_m = 0.0;              ///< opening change of the last update (a start for the next root)
-  double change_before_m = 0.0;            ///< the change of the update before (for a second-order start)
+  /// Opening changes of the last four updates, the latest first: the next
+  /// root's start is their fourth-order extrapolation (a smooth flow moves the
+  /// opening smoothly).
+  std::array<double, 4> changes_m{};
   // eta at the opening, kept so that neither the next update nor the flows
   // evaluate Eq. 22 again; it belongs to `eta_opening_m` and is ignored (and
   // recomputed) if the opening was set by other means.
