@@ -91,6 +91,30 @@ void detect_events(const UnitModel& m, const ValveState& va, const ValveState& v
   }
 }
 
+// The valve forgets its past whenever it is closed: the next update starts
+// from s = 0 whatever came before. After a sample whose flow is at most the
+// reseating flow of its direction the valve is closed, from any state (above
+// s = 0 the unloading balance is positive and reseats it; at s = 0 the flow is
+// below cracking). So the state at the start of the reported period is that of
+// a valve closed at the last such sample before it. The flow vanishes with the
+// wheel velocity at the bottom turning point, (pi/2 - phi) / (2 pi) of a period
+// before the start (Eq. 9); the search starts just after it and goes back at
+// most a period. Returns the sample to start settling from (0 if none is found).
+long valve_memory_start(const UnitModel& m, long first_reported, double dt) {
+  const long N = m.params.simulation.samples_per_cycle;
+  if (first_reported == 0) return 0;
+  const double before = (0.5 * kPi - m.motion.phase_rad) / (2.0 * kPi) * static_cast<double>(N);
+  const long start = std::min(first_reported - 1, first_reported - static_cast<long>(std::floor(before)) + 1);
+  for (long i = start; i >= 0 && i > start - N; --i) {
+    const double t = static_cast<double>(i) * dt;
+    const WheelState w = wheel_state(m.motion, t);
+    const double Q = m.piston_area_m2 * solve_kinematics(m.linkage, w.displacement_m, w.velocity_m_s, false)
+                                            .piston_velocity_m_s;  // Eq. 16
+    if (Q * Q <= m.damper.crack_flow_sq[index_of(direction_of(Q))][index_of(Branch::unloading)]) return i;
+  }
+  return 0;
+}
+
 void check_finite(const CycleSample& s) {
   for (const double v : {s.F_w_N, s.p_Pa, s.Q0_m3_s, s.F_w_undamped_N}) {
     if (!std::isfinite(v)) {
@@ -244,7 +268,8 @@ void evaluate_into(const UnitModel& m, const ValveState& previous, double t_s, c
   s.v_m_m_s = k.piston_velocity_m_s;
   s.Q0_m3_s = m.piston_area_m2 * k.piston_velocity_m_s;  // Eq. 16
 
-  out.valve = update_valve(m.damper, previous, s.Q0_m3_s);
+  out.valve = previous;
+  advance_valve(m.damper, out.valve, s.Q0_m3_s);
   const double sign = signed_of(out.valve.direction);
   const DamperFlow flow =
       damper_flow_from_eta(m.damper, std::fabs(s.Q0_m3_s), out.valve.direction, out.valve.opening_m, out.valve.eta);
@@ -309,15 +334,17 @@ CycleResult run_cycle(const UnitModel& m, const CycleOptions& options) {
   sum.charge_pressure_Pa = m.gas.charge_pressure_Pa;
   if (options.keep_samples) result.samples.reserve(static_cast<std::size_t>(N) + 1);
 
-  // Settle the valve over the periods before the reported one.
-  UniformWheelMotion wheel(m.motion, dt);
-  ValveState valve;
+  // Settle the valve over the periods before the reported one, from the last
+  // instant at which it is certainly closed (its memory is empty there).
   const long first_reported = static_cast<long>(cycles - 1) * N;
+  const long settle_from = valve_memory_start(m, first_reported, dt);
+  UniformWheelMotion wheel(m.motion, dt, settle_from);
+  ValveState valve;
   // Only the flow matters for the valve's memory: no pressures or forces here.
-  for (long i = 0; i < first_reported; ++i) {
+  for (long i = settle_from; i < first_reported; ++i) {
     const WheelState w = wheel.next();
     const Kinematics k = solve_kinematics(m.linkage, w.displacement_m, w.velocity_m_s, false);
-    valve = update_valve(m.damper, valve, m.piston_area_m2 * k.piston_velocity_m_s);  // Eq. 16
+    advance_valve(m.damper, valve, m.piston_area_m2 * k.piston_velocity_m_s);  // Eq. 16
   }
 
   // The gas temperature of the reported period: the periodic state, then one

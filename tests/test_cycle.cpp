@@ -161,7 +161,15 @@ TEST(Cycle, FastPathEqualsTheSlowPathOnThePapersCases) {
                                                                {"motion.frequency=0.7 Hz"},
                                                                {"motion.frequency=1.0 Hz"},
                                                                {"damper.orifice_diameter=5 mm"},
-                                                               {"damper.orifice_diameter=3 mm"}}) {
+                                                               {"damper.orifice_diameter=3 mm"},
+                                                               // coarse sampling, quadratic eta, three periods
+                                                               {"simulation.samples_per_cycle=100"},
+                                                               {"damper.eta_model=quadratic"},
+                                                               {"simulation.cycles=3"},
+                                                               // a valve that cracks at a flow no sample near the
+                                                               // turning point goes below: settled from the start
+                                                               {"spring.pre_deflection=0.0001 mm",
+                                                                "simulation.samples_per_cycle=100"}}) {
     const UnitModel m = make_unit(with(sets));
     const CycleResult fast = run_cycle(m);
     const std::vector<SlowSample> slow = slow_cycle(m);

@@ -147,7 +147,11 @@ struct CycleResult {
 };
 
 /// Runs `cycles` periods of N samples and reports the last period (N + 1
-/// samples, time from 0). The valve settles over the first cycles - 1 periods;
+/// samples, time from 0). The valve settles over the first cycles - 1 periods,
+/// evaluated from the last sample before the reported period at which the
+/// valve is certainly closed (its flow at most the reseating flow; near the
+/// bottom turning point of the wheel): the valve's memory is empty there, so
+/// the earlier samples cannot change the result;
 /// with heat transfer the gas temperature of the reported period is the
 /// periodic state (periodic_gas_temperature), whatever `cycles`.
 /// @throws NumericalError on a non-finite force.

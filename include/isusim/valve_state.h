@@ -35,8 +35,6 @@ std::string_view mode_name(ValveMode mode);
 /// State of the valve. Starts closed.
 struct ValveState {
   double opening_m = 0.0;                  ///< s_dm, 0 <= s <= s_max
-  Direction direction = Direction::jounce; ///< edge that is open (jounce at zero flow)
-  ValveMode mode = ValveMode::closed;
   /// Opening changes of the last four updates, the latest first: the next
   /// root's start is their fourth-order extrapolation (a smooth flow moves the
   /// opening smoothly).
@@ -46,6 +44,8 @@ struct ValveState {
   // recomputed) if the opening was set by other means.
   double eta = 0.0;
   double eta_opening_m = 0.0;
+  Direction direction = Direction::jounce; ///< edge that is open (jounce at zero flow)
+  ValveMode mode = ValveMode::closed;
 };
 
 /// Direction of a signed flow (jounce at zero).
@@ -56,6 +56,9 @@ constexpr Direction direction_of(double signed_flow) {
 /// Advances the valve to the signed flow Q0 (m^3/s, positive in jounce).
 /// Evaluates at most one steady root, bracketed by the previous opening.
 ValveState update_valve(const DamperModel& m, const ValveState& previous, double signed_flow_m3_s);
+
+/// The same update in place (what a cycle's inner loop calls).
+void advance_valve(const DamperModel& m, ValveState& state, double signed_flow_m3_s);
 
 /// The same operator evaluated the direct way (both steady openings solved on
 /// the whole range, then clamped); used to check the fast update.
