@@ -133,21 +133,33 @@ using GasStepper = odeint::runge_kutta_dopri5<double, double, double, double, od
 struct GasTemperatureRhs {
   const UnitModel* m;
   void operator()(const double& T, double& dTdt, double t) const {
-    const Kinematics k = solve_kinematics(m->linkage, wheel_displacement_m(m->motion, t),
-                                          wheel_velocity_m_s(m->motion, t));
+    const WheelState w = wheel_state(m->motion, t);
+    const Kinematics k = solve_kinematics(m->linkage, w.displacement_m, w.velocity_m_s, false);
     dTdt = gas_temperature_rate_K_s(m->gas, k.accumulator_displacement_m, k.accumulator_velocity_m_s, T);
   }
 };
 
-// Largest step: 1/50 of the period, and 2 tau, inside dopri5's stability
-// interval (about 3.3 tau for the relaxation term), so that no trial step of a
-// stiff (small-tau) problem visits temperatures outside the equation of state.
-double max_gas_step_s(const UnitModel& m) {
-  return std::fmin(1.0 / (50.0 * m.motion.frequency_Hz), 2.0 * m.gas.gas.thermal_time_constant_s);
+// The integration's accuracy: the reported one (kGasTemperature*Tol), or a
+// coarse one for the first periods of the periodic-state search, whose start
+// temperatures are corrected by the accurate periods after them.
+enum class GasAccuracy { reported, coarse };
+constexpr double kCoarseAbsTol_K = 1e-4;
+constexpr double kCoarseRelTol = 1e-6;
+
+// Largest step: 1/50 of the period (coarse: 1/10), and 2 tau, inside dopri5's
+// stability interval (about 3.3 tau for the relaxation term), so that no trial
+// step of a stiff (small-tau) problem visits temperatures outside the equation
+// of state.
+double max_gas_step_s(const UnitModel& m, GasAccuracy accuracy) {
+  const double per_period = accuracy == GasAccuracy::reported ? 50.0 : 10.0;
+  return std::fmin(1.0 / (per_period * m.motion.frequency_Hz), 2.0 * m.gas.gas.thermal_time_constant_s);
 }
 
-auto make_gas_integrator(const UnitModel& m) {
-  return odeint::make_dense_output(kGasTemperatureAbsTol_K, kGasTemperatureRelTol, max_gas_step_s(m), GasStepper());
+auto make_gas_integrator(const UnitModel& m, GasAccuracy accuracy) {
+  const bool reported = accuracy == GasAccuracy::reported;
+  return odeint::make_dense_output(reported ? kGasTemperatureAbsTol_K : kCoarseAbsTol_K,
+                                   reported ? kGasTemperatureRelTol : kCoarseRelTol, max_gas_step_s(m, accuracy),
+                                   GasStepper());
 }
 
 void require_heat_transfer(const UnitModel& m) {
@@ -166,15 +178,17 @@ void check_temperature_result(double T, double t) {
 
 }  // namespace
 
-std::vector<double> gas_temperatures_K(const UnitModel& m, const GasThermalState& from,
-                                       std::span<const double> times) {
+namespace {
+
+std::vector<double> integrate_gas_temperature(const UnitModel& m, const GasThermalState& from,
+                                              std::span<const double> times, GasAccuracy accuracy) {
   require_heat_transfer(m);
   std::vector<double> out;
   out.reserve(times.size());
   const GasTemperatureRhs rhs{&m};
-  auto stepper = make_gas_integrator(m);
+  auto stepper = make_gas_integrator(m, accuracy);
   const double period = 1.0 / m.motion.frequency_Hz;
-  stepper.initialize(from.temperature_K, from.t_s, std::fmin(1e-3 * period, 0.5 * max_gas_step_s(m)));
+  stepper.initialize(from.temperature_K, from.t_s, std::fmin(1e-3 * period, 0.5 * max_gas_step_s(m, accuracy)));
   for (const double t : times) {
     if (!(t >= from.t_s)) {
       throw InputError(fmt::format("gas temperature requested at t = {:.9g} s before the start {:.9g} s", t, from.t_s));
@@ -188,6 +202,13 @@ std::vector<double> gas_temperatures_K(const UnitModel& m, const GasThermalState
   return out;
 }
 
+}  // namespace
+
+std::vector<double> gas_temperatures_K(const UnitModel& m, const GasThermalState& from,
+                                       std::span<const double> times) {
+  return integrate_gas_temperature(m, from, times, GasAccuracy::reported);
+}
+
 GasThermalState advance_gas_temperature(const UnitModel& m, const GasThermalState& from, double t1) {
   const double times[] = {t1};
   return GasThermalState{t1, gas_temperatures_K(m, from, times).front()};
@@ -198,43 +219,86 @@ GasPeriod periodic_gas_period(const UnitModel& m, std::span<const double> times_
   const double period = 1.0 / m.motion.frequency_Hz;
   std::vector<double> times(times_s.begin(), times_s.end());
   times.push_back(period);
+  const std::vector<double> end_only{period};
   GasPeriod out;
-  // F(T) = T(1/f; T(0) = T) - T. The map is close to affine with slope about
-  // exp(-(1/f)/tau) in (0, 1), so the secant iteration converges in a few
-  // periods for any tau. The second point is one transient period on, but at
-  // least 1 K away, so that the slope is well resolved when tau >> 1/f.
-  auto F = [&](double T) {
+  // F(T) = T(1/f; T(0) = T) - T: coarse (end only), or accurate with the
+  // temperatures at `times` (the period that converges is the reported one).
+  // `read` = false: the end only (a period that will not be the reported one).
+  auto F = [&](double T, GasAccuracy accuracy, bool read = true) {
     ++out.state.periods;
-    out.temperatures_K = gas_temperatures_K(m, GasThermalState{0.0, T}, times);
-    const double end = out.temperatures_K.back();
-    out.temperatures_K.pop_back();
+    const bool reported = accuracy == GasAccuracy::reported && read;
+    std::vector<double> T_out = integrate_gas_temperature(m, GasThermalState{0.0, T}, reported ? times : end_only,
+                                                          accuracy);
+    const double end = T_out.back();
+    if (reported) {
+      T_out.pop_back();
+      out.temperatures_K = std::move(T_out);
+    }
     return end - T;
   };
+  auto fail = [&](double T, double FT) {
+    return NumericalError(fmt::format(
+        "cycle: the periodic gas temperature was not found after {} periods (start {:.9g} K, end - start {:.3g} K, "
+        "gas.thermal_time_constant = {:.6g} s)",
+        out.state.periods, T, FT, m.gas.gas.thermal_time_constant_s));
+  };
+  constexpr double kMaxStep_K = 50.0;  // no trial start far outside the cycle's temperatures
+  const auto step_to = [&](double T, double FT, double slope) {
+    return T + std::clamp(-FT / slope, -kMaxStep_K, kMaxStep_K);
+  };
+  // The period map is close to affine, T -> T* + b (T - T*), with
+  // b = exp(-(1/f)/tau): exactly so for an ideal gas, whose compression term
+  // (R T / (rho c_v)) d rho/dt changes ln T by a periodic amount. The search
+  // takes one period from the charge temperature, one from the affine map's
+  // fixed point, and a secant step. Its periods are coarse when that is
+  // cheaper, i.e. when the period (not tau) limits the accurate step; then a
+  // residual within the coarse error is not resolved (e.g. an adiabatic wall,
+  // tau = inf, where every start is periodic).
+  // The coarse search is also left out where the fixed point is poorly
+  // conditioned (1 - b below 1e-3, tau above ~700 periods; tau = inf has none),
+  // since a coarse residual divided by 1 - b would then carry the start far off.
+  double slope = std::expm1(-period / m.gas.gas.thermal_time_constant_s);  // b - 1 <= 0
+  const bool coarse_pays = max_gas_step_s(m, GasAccuracy::reported) < 2.0 * m.gas.gas.thermal_time_constant_s;
+  const GasAccuracy search = coarse_pays && slope < -1e-3 ? GasAccuracy::coarse : GasAccuracy::reported;
+  const double resolved_K = search == GasAccuracy::coarse ? 1e-2 : kGasPeriodicityTol_K;
+  if (!(slope < 0.0)) slope = -1.0;
   auto done = [&](double T, double FT) {
     out.state.temperature_start_K = T;
     out.state.residual_K = std::fabs(FT);
     return out;
   };
-  double Ta = m.gas.gas.charge_temperature_K;
-  double Fa = F(Ta);
-  if (std::fabs(Fa) <= kGasPeriodicityTol_K) return done(Ta, Fa);
-  double Tb = Ta + (std::fabs(Fa) >= 1.0 ? Fa : std::copysign(1.0, Fa));
-  double Fb = F(Tb);
-  while (std::fabs(Fb) > kGasPeriodicityTol_K) {
-    const double slope = (Fb - Fa) / (Tb - Ta);
-    if (out.state.periods >= 30 || !(slope < 0.0) || !std::isfinite(Fb)) {
-      throw NumericalError(fmt::format(
-          "cycle: the periodic gas temperature was not found after {} periods (start {:.9g} K, end - start {:.3g} K, "
-          "gas.thermal_time_constant = {:.6g} s)",
-          out.state.periods, Tb, Fb, m.gas.gas.thermal_time_constant_s));
-    }
-    const double Tc = Tb - Fb / slope;
-    Ta = Tb;
-    Fa = Fb;
-    Tb = Tc;
-    Fb = F(Tb);
+  const double Ta = m.gas.gas.charge_temperature_K;
+  const double Fa = F(Ta, search);
+  if (std::fabs(Fa) <= resolved_K && search == GasAccuracy::reported) return done(Ta, Fa);
+  double T = Ta;
+  if (std::fabs(Fa) > resolved_K) {
+    const double Tb = step_to(Ta, Fa, slope);
+    const double Fb = F(Tb, search);
+    if (std::fabs(Fb) <= kGasPeriodicityTol_K && search == GasAccuracy::reported) return done(Tb, Fb);
+    const double secant = (Fb - Fa) / (Tb - Ta);
+    if (secant < 0.0 && std::isfinite(secant)) slope = secant;
+    T = step_to(Tb, Fb, slope);
   }
-  return done(Tb, Fb);
+  // Accurate periods: Newton steps with the slope known to a fraction 1e-4 or
+  // better, refreshed by the secant of accurate periods, converge in one or
+  // two (the first accurate period is off by the coarse error only).
+  // After a coarse search the first accurate period is off by the coarse
+  // error (far above the tolerance): its temperatures are not read, unless it
+  // converges after all.
+  const bool after_coarse = search == GasAccuracy::coarse;
+  double FT = F(T, GasAccuracy::reported, !after_coarse);
+  if (after_coarse && std::fabs(FT) <= kGasPeriodicityTol_K) FT = F(T, GasAccuracy::reported);
+  while (std::fabs(FT) > kGasPeriodicityTol_K) {
+    if (out.state.periods >= 30 || !std::isfinite(FT)) throw fail(T, FT);
+    const double Tn = step_to(T, FT, slope);
+    const double Fn = F(Tn, GasAccuracy::reported);
+    // A secant over a span well above the integration error refines the slope.
+    const double secant = (Fn - FT) / (Tn - T);
+    if (std::fabs(Tn - T) > 1e-3 && secant < 0.0 && std::isfinite(secant)) slope = secant;
+    T = Tn;
+    FT = Fn;
+  }
+  return done(T, FT);
 }
 
 GasPeriodicState periodic_gas_temperature(const UnitModel& m) { return periodic_gas_period(m, {}).state; }

@@ -207,17 +207,24 @@ double alphar_delta_unchecked(double delta, double tau) {
   return ar_d;
 }
 
-Helmholtz helmholtz_unchecked(double delta, double tau) {
+// The parts of alpha the energy equation of the gas needs (heat transfer):
+// (dp/dT)_rho and c_v need alpha0_tautau, alphar_delta, alphar_tautau and
+// alphar_deltatau; kAll adds alpha0, alpha0_tau, alphar, alphar_tau and
+// alphar_deltadelta (three logarithms and three sums more).
+template <bool kAll>
+Helmholtz helmholtz_parts(double delta, double tau) {
   Helmholtz a{};
 
   // Ideal part.
   const double x = std::exp(-kA8 * tau);  // exp(-a8 tau)
   const double it = 1.0 / tau;
   const double it2 = it * it;
-  a.alpha0 = std::log(delta) + kA1 * std::log(tau) + kA2 + kA3 * tau + kA4 * it + kA5 * it2 +
-             kA6 * it2 * it + kA7 * std::log1p(-x);
-  a.alpha0_tau = kA1 * it + kA3 - kA4 * it2 - 2.0 * kA5 * it2 * it - 3.0 * kA6 * it2 * it2 +
-                 kA7 * kA8 * x / (1.0 - x);
+  if constexpr (kAll) {
+    a.alpha0 = std::log(delta) + kA1 * std::log(tau) + kA2 + kA3 * tau + kA4 * it + kA5 * it2 +
+               kA6 * it2 * it + kA7 * std::log1p(-x);
+    a.alpha0_tau = kA1 * it + kA3 - kA4 * it2 - 2.0 * kA5 * it2 * it - 3.0 * kA6 * it2 * it2 +
+                   kA7 * kA8 * x / (1.0 - x);
+  }
   a.alpha0_tautau = -kA1 * it2 + 2.0 * kA4 * it2 * it + 6.0 * kA5 * it2 * it2 +
                     12.0 * kA6 * it2 * it2 * it - kA7 * kA8 * kA8 * x / ((1.0 - x) * (1.0 - x));
 
@@ -235,12 +242,14 @@ Helmholtz helmholtz_unchecked(double delta, double tau) {
   for (const auto& c : kPoly) {
     const double d = c.d;
     const double base = c.n * dpow[static_cast<std::size_t>(c.d)] * tau_pow(c.t);
-    ar += base;
     ar_d += base * d * id;
-    ar_dd += base * d * (d - 1.0) * id2;
-    ar_t += base * c.t * it;
     ar_tt += base * c.t * (c.t - 1.0) * it2;
     ar_dt += base * d * c.t * id * it;
+    if constexpr (kAll) {
+      ar += base;
+      ar_dd += base * d * (d - 1.0) * id2;
+      ar_t += base * c.t * it;
+    }
   }
 
   // Exponential terms: with k = d - l delta^l,
@@ -252,12 +261,14 @@ Helmholtz helmholtz_unchecked(double delta, double tau) {
     const double base = c.n * dpow[static_cast<std::size_t>(c.d)] * tau_pow(c.t) *
                         edl[static_cast<std::size_t>(c.l)];
     const double k = d - l * dl;
-    ar += base;
     ar_d += base * k * id;
-    ar_dd += base * (k * (k - 1.0) - l * l * dl) * id2;
-    ar_t += base * c.t * it;
     ar_tt += base * c.t * (c.t - 1.0) * it2;
     ar_dt += base * k * c.t * id * it;
+    if constexpr (kAll) {
+      ar += base;
+      ar_dd += base * (k * (k - 1.0) - l * l * dl) * id2;
+      ar_t += base * c.t * it;
+    }
   }
 
   // Gaussian bell-shaped terms.
@@ -269,12 +280,14 @@ Helmholtz helmholtz_unchecked(double delta, double tau) {
                         std::exp(-c.eta * dd * dd - c.beta * dt * dt);
     const double gd = d * id - 2.0 * c.eta * dd;       // (d/d delta) ln(term)
     const double gt = c.t * it - 2.0 * c.beta * dt;    // (d/d tau) ln(term)
-    ar += base;
     ar_d += base * gd;
-    ar_dd += base * (gd * gd - d * id2 - 2.0 * c.eta);
-    ar_t += base * gt;
     ar_tt += base * (gt * gt - c.t * it2 - 2.0 * c.beta);
     ar_dt += base * gd * gt;
+    if constexpr (kAll) {
+      ar += base;
+      ar_dd += base * (gd * gd - d * id2 - 2.0 * c.eta);
+      ar_t += base * gt;
+    }
   }
 
   a.alphar = ar;
@@ -285,6 +298,8 @@ Helmholtz helmholtz_unchecked(double delta, double tau) {
   a.alphar_deltatau = ar_dt;
   return a;
 }
+
+Helmholtz helmholtz_unchecked(double delta, double tau) { return helmholtz_parts<true>(delta, tau); }
 
 Helmholtz eval(double rho, double T) { return helmholtz_unchecked(rho / kRhoc, kTc / T); }
 
@@ -475,6 +490,12 @@ void check_density(double rho, const char* what) {
   }
 }
 
+// The melting pressure at T_c (394 MPa), a lower bound of it above T_c.
+double melting_pressure_at_critical_Pa() {
+  static const double p = melting_pressure_Pa(kTc);
+  return p;
+}
+
 // The full check of a (rho, T) state: T range, pressure range, and for
 // T < T_c that the state is not inside the two-phase region.
 void check_state(const Properties& q, const char* what) {
@@ -492,6 +513,9 @@ void check_state(const Properties& q, const char* what) {
           what, rho, T, sat.rho_vapor_kg_m3, sat.rho_liquid_kg_m3));
     }
   }
+  // The melting pressure rises with T: above T_c a pressure below its value at
+  // T_c needs no evaluation of it.
+  if (T >= kTc && q.p_Pa > 0.0 && q.p_Pa <= melting_pressure_at_critical_Pa()) return;
   const double pmax = max_pressure_Pa(T);
   if (!(q.p_Pa > 0.0 && q.p_Pa <= pmax * (1.0 + kPressureSlack))) {
     throw InputError(fmt::format(
@@ -548,7 +572,9 @@ double pressure_Pa(double rho, double T) {
   if (T >= kTc) {
     const double delta = rho / kRhoc;
     const double p = rho * kGasConstant_J_kgK * T * (1.0 + delta * alphar_delta_unchecked(delta, kTc / T));
-    if (p > 0.0 && p <= kMaxPressure_Pa && p <= max_pressure_Pa(T)) return p;
+    if (p > 0.0 && (p <= melting_pressure_at_critical_Pa() || (p <= kMaxPressure_Pa && p <= max_pressure_Pa(T)))) {
+      return p;
+    }
   }
   return properties(rho, T).p_Pa;
 }
@@ -733,11 +759,26 @@ double heat_transfer_dTdt_K_s(double rho, double T, double drho_dt, double T_wal
         "nitrogen: thermal time constant tau = {} s must be > 0 (+inf for an adiabatic wall)",
         tau));
   }
-  const Properties q = checked_properties(rho, T, "gas state");
   // m du = -p dV + Q_dot dt with du = c_v dT + (p - T p_T)/rho^2 drho and
   // -p dV = p m/rho^2 drho: the p terms cancel, leaving
   // c_v dT/dt = T p_T/rho^2 drho/dt + c_v (T_wall - T)/tau.
   const double exchange = std::isinf(tau) ? 0.0 : (T_wall - T) / tau;
+  check_density(rho, "gas state");
+  check_temperature(T, "gas state");
+  if (T >= kTc) {
+    // Above T_c (no two-phase check) and below the melting pressure at T_c the
+    // state is valid once p > 0: only the four derivatives p_T and c_v need.
+    const double delta = rho / kRhoc;
+    const double tau_c = kTc / T;
+    const Helmholtz a = helmholtz_parts<false>(delta, tau_c);
+    const double p = rho * kR * T * (1.0 + delta * a.alphar_delta);
+    if (p > 0.0 && p <= melting_pressure_at_critical_Pa()) {
+      const double p_T = rho * kR * (1.0 + delta * a.alphar_delta - delta * tau_c * a.alphar_deltatau);
+      const double cv = -kR * tau_c * tau_c * (a.alpha0_tautau + a.alphar_tautau);
+      return exchange + T * p_T / (rho * rho * cv) * drho_dt;
+    }
+  }
+  const Properties q = checked_properties(rho, T, "gas state");
   return exchange + T * q.dp_dT_rho_Pa_K / (rho * rho * q.cv_J_kgK) * drho_dt;
 }
 
