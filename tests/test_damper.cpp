@@ -251,3 +251,33 @@ TEST(Valve, BalanceSlopeIsTheDerivative) {
     }
   }
 }
+
+// The valve's one-square-root kernel against the equations as printed:
+// eta (Eq. 22) and c = dp_s/Q^2 (Eq. 23) equal, the slopes are derivatives
+// (central differences, error O(h^2)), and c from a known eta is c.
+TEST(Valve, GapCoefficientIsEq22And23AndItsSlopes) {
+  for (const EtaModel model : {EtaModel::exact, EtaModel::quadratic}) {
+    UnitParams p = paper();
+    p.damper.eta_model = model;
+    const DamperModel m = make_damper(p.damper, p.spring);
+    for (const Direction dir : {Direction::jounce, Direction::rebound}) {
+      for (const double frac : {0.0, 1e-6, 0.01, 0.3, 0.77, 1.0}) {
+        const double s = frac * m.max_opening_m;
+        const GapCoefficient g = gap_coefficient(m, dir, s);
+        const double c = spring_pressure_coef(m, dir, s);
+        EXPECT_NEAR(g.eta, flow_ratio_eta(m, dir, s), 1e-14 * (flow_ratio_eta(m, dir, s) + 1e-300));
+        EXPECT_NEAR(g.c, c, 1e-13 * c);
+        EXPECT_NEAR(spring_pressure_coef_from_eta(m, dir, s, g.eta), c, 1e-13 * c);
+        if (s <= 0.0) continue;
+        // Central differences, Richardson-extrapolated: error O(h^4).
+        const double h = std::min(1e-4 * m.max_opening_m, 0.5 * s);
+        const auto central = [&](auto f, double step) { return (f(s + step) - f(s - step)) / (2 * step); };
+        const auto richardson = [&](auto f) { return (4 * central(f, 0.5 * h) - central(f, h)) / 3; };
+        const double d_eta = richardson([&](double x) { return flow_ratio_eta(m, dir, x); });
+        const double d_c = richardson([&](double x) { return spring_pressure_coef(m, dir, x); });
+        EXPECT_NEAR(g.eta_slope, d_eta, 1e-7 * std::fabs(d_eta)) << s;
+        EXPECT_NEAR(g.c_slope, d_c, 1e-7 * std::fabs(d_c)) << s;
+      }
+    }
+  }
+}

@@ -171,3 +171,29 @@ TEST(Motion, Eq9And10) {
   EXPECT_NEAR(frequency_from_max_velocity_Hz(p.motion.full_jounce_m, p.motion.full_rebound_m, vmax), m.frequency_Hz,
               1e-9);
 }
+
+// The cycle's motion turns a phasor instead of calling sin/cos per sample: over
+// five periods (re-anchored every UniformWheelMotion::kResyncSteps samples) it
+// stays within a few dozen ulp of Eq. 9 evaluated directly.
+TEST(Motion, PhasorStepsEqualEq9) {
+  const UnitParams p = paper();
+  for (const double f : {0.5, 1.0, 3.7}) {
+    MotionParams mp = p.motion;
+    mp.frequency_Hz = f;
+    const WheelMotion m = make_motion(mp);
+    const int N = 2000;
+    const double dt = 1.0 / (f * N);
+    for (const long first : {0L, 1669L}) {
+      UniformWheelMotion phasor(m, dt, first);
+      double worst_w = 0, worst_v = 0;
+      for (long i = first; i < first + 5L * N; ++i) {
+        const WheelState a = phasor.next();
+        const WheelState b = wheel_state(m, static_cast<double>(i) * dt);
+        worst_w = std::max(worst_w, std::fabs(a.displacement_m - b.displacement_m));
+        worst_v = std::max(worst_v, std::fabs(a.velocity_m_s - b.velocity_m_s));
+      }
+      EXPECT_LT(worst_w, 1e-13 * m.amplitude_m) << f;
+      EXPECT_LT(worst_v, 1e-13 * max_wheel_velocity_m_s(m)) << f;
+    }
+  }
+}

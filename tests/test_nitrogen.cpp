@@ -600,3 +600,23 @@ TEST(Nitrogen, BadInputThrowsInputErrorNamingTheQuantity) {
   expect_input_error([=] { n2::heat_transfer_dTdt_K_s(rho0, 293.15, inf, 293.15, 1.0); },
                      "drho/dt = inf");
 }
+
+// The gas rate above T_c takes only the four derivatives it needs; it must
+// equal the energy equation written with the full property set,
+// dT/dt = T (dp/dT)_rho / (rho^2 c_v) drho/dt + (T_wall - T)/tau, at states
+// across the cycle's range and beyond (down to T_c, up to 400 MPa).
+TEST(Nitrogen, GasRateEqualsTheEnergyEquationWithAllProperties) {
+  for (const double T : {126.2, 150.0, 239.1, 293.15, 378.6, 800.0}) {
+    for (const double rho : {1.0, 100.0, 336.8, 756.0, 1000.0}) {
+      const n2::Properties q = n2::properties(rho, T);
+      if (q.p_Pa > 390e6) continue;  // the check of the melting line decides there
+      for (const double drho_dt : {-500.0, 0.0, 1200.0}) {
+        const double tau = 1.0;
+        const double T_wall = 293.15;
+        const double expected = (T_wall - T) / tau + T * q.dp_dT_rho_Pa_K / (rho * rho * q.cv_J_kgK) * drho_dt;
+        EXPECT_NEAR(n2::heat_transfer_dTdt_K_s(rho, T, drho_dt, T_wall, tau), expected, 1e-12 * (std::fabs(expected) + 1.0))
+            << "rho " << rho << " T " << T;
+      }
+    }
+  }
+}
