@@ -189,25 +189,25 @@ GapCoefficient gap_coefficient(const DamperModel& m, Direction dir, double s) {
   return g;
 }
 
-namespace {
-
-// Stack force at opening s (Eq. 12, 13, 15) and its slope, from the constants.
-std::pair<double, double> stack_force_and_slope(const DamperModel& m, double s, Branch branch) {
-  const double ht = m.spring_h_over_t;
-  const double st = (m.spring.pre_deflection_m + s) * m.inv_stack_thickness_per_m;  // s/t of one spring
-  const double k = m.stack_scale_N[index_of(branch)];
-  const double force = k * st * ((ht - st) * (ht - 0.5 * st) + 1.0);
-  const double slope = k * m.inv_stack_thickness_per_m * (ht * ht - 3.0 * ht * st + 1.5 * st * st + 1.0);
-  return {force, slope};
-}
-
-}  // namespace
-
 double stack_force_N(const DamperModel& m, double s, Branch branch) {
+  // Eq. 12, 13, 15 from the constants: s/t of one spring, then the Almen-Laszlo polynomial.
   const double ht = m.spring_h_over_t;
   const double st = (m.spring.pre_deflection_m + s) * m.inv_stack_thickness_per_m;
   return m.stack_scale_N[index_of(branch)] * st * ((ht - st) * (ht - 0.5 * st) + 1.0);
 }
+
+namespace {
+
+// Stack force at opening s and its slope d F / d s.
+std::pair<double, double> stack_force_and_slope(const DamperModel& m, double s, Branch branch) {
+  const double ht = m.spring_h_over_t;
+  const double st = (m.spring.pre_deflection_m + s) * m.inv_stack_thickness_per_m;
+  const double slope = m.stack_scale_N[index_of(branch)] * m.inv_stack_thickness_per_m *
+                       (ht * ht - 3.0 * ht * st + 1.5 * st * st + 1.0);
+  return {stack_force_N(m, s, branch), slope};
+}
+
+}  // namespace
 
 double valve_balance_N(const DamperModel& m, double Q, Direction dir, Branch branch, double s) {
   return stack_force_N(m, s, branch) -

@@ -28,7 +28,7 @@ struct Move {
 void apply(const DamperModel& m, const Move& mv, ValveState& v) {
   double s_new = mv.s_new;
   double eta = mv.eta_new;
-  ValveMode mode = ValveMode::jounce_deadband;
+  ValveMode mode = mode_for(mv.dir, ValveMode::jounce_deadband);  // held strictly between the branches
   if (s_new <= 0.0) {
     s_new = 0.0;
     eta = 0.0;
@@ -41,8 +41,6 @@ void apply(const DamperModel& m, const Move& mv, ValveState& v) {
     mode = mode_for(mv.dir, ValveMode::jounce_loading);
   } else if (s_new < mv.s_old || mv.side < 0) {
     mode = mode_for(mv.dir, ValveMode::jounce_unloading);
-  } else {
-    mode = mode_for(mv.dir, ValveMode::jounce_deadband);
   }
   if (mv.same_edge) {
     v.changes_m[3] = v.changes_m[2];
