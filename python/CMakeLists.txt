@@ -12,7 +12,7 @@ set(ISUSIM_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/isusim)
 
 # NO_EXTRAS: no LTO (its serial-compilation notice would be the only warning of the build).
 pybind11_add_module(_isusim MODULE NO_EXTRAS src/module.cpp src/bind_config.cpp src/bind_studies.cpp
-                     src/bind_transient.cpp)
+                     src/bind_transient.cpp src/bind_design.cpp)
 target_link_libraries(_isusim PRIVATE isusim::core isusim_warnings)
 set_target_properties(_isusim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ISUSIM_PY_PACKAGE_DIR})
 
@@ -55,13 +55,17 @@ if(ISUSIM_BUILD_TESTS)
   add_test(NAME python_paper_smoke
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_SOURCE_DIR}/tests/python/test_paper_smoke.py)
+  # The design commands (optimize, tolerance, fit) end to end, with figures.
+  add_test(NAME python_design
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_design.py)
   # The command line's files, signals, exit statuses, messages and figures.
   add_test(NAME python_cli_files
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_files.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_command_line.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_plot.py)
-  set_tests_properties(python_bindings python_paper_smoke python_cli_files PROPERTIES
+  set_tests_properties(python_bindings python_paper_smoke python_design python_cli_files PROPERTIES
                        ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python" TIMEOUT 300)
   # The examples of README.md and python/README.md, run as written (tests/docs/test_readme.py).
   add_test(NAME docs_examples

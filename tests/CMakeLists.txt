@@ -26,6 +26,11 @@ isusim_add_test(studies/test_calibration)
 isusim_add_test(studies/test_studies)
 isusim_add_test(io/test_atomic_file)
 isusim_add_test(unit/test_gas_spring)
+isusim_add_test(design/test_study)
+isusim_add_test(design/test_sampling)
+isusim_add_test(design/test_optimize)
+isusim_add_test(design/test_tolerance)
+isusim_add_test(design/test_fit)
 
 # Bad input through the command line and the configuration reference.
 isusim_add_test(cli/test_bad_input)

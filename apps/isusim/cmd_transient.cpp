@@ -26,7 +26,7 @@ void add_transient_command(CLI::App& app) {
 
 void add_response_command(CLI::App& app) {
   auto opts = std::make_shared<CommonOptions>();
-  auto frequencies = std::make_shared<std::string>("0.1 Hz:20 Hz:30");
+  auto frequencies = std::make_shared<std::string>(kDefaultResponseFrequencies);
   auto amplitude = std::make_shared<std::string>("10 mm");
   auto threads = std::make_shared<int>(static_cast<int>(std::max(1U, std::thread::hardware_concurrency())));
   CLI::App* cmd = app.add_subcommand(

@@ -2,7 +2,8 @@
 // parses its options, resolves the configuration and calls one study.
 // Exit statuses (cli_common.h ExitStatus, README): 0 ok, 1 numerical or
 // internal failure, 2 bad input, 3 output could not be written, 4 completed
-// with failed cases, 128 + N interrupted by signal N.
+// with failed cases (or failed evaluations of a design study), 128 + N
+// interrupted by signal N.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -21,8 +22,8 @@ Each run writes its files atomically into OUT with OUT/manifest.json (command li
 version, times, files, complete: true/false).
 
 Exit status: 0 ok; 1 numerical or internal failure; 2 bad input; 3 an output file could not be
-written (earlier files are left as they were); 4 completed, but some cases failed (their rows say
-why); 128+N interrupted by signal N (e.g. 130 for Ctrl-C).)";
+written (earlier files are left as they were); 4 completed, but some cases or evaluations failed
+(their rows say why); 128+N interrupted by signal N (e.g. 130 for Ctrl-C).)";
 
 // A message for the terminal: a run of more than 200 characters without a
 // space (a pasted 100 kB value) is cut to a readable length.
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
   add_gas_command(app);
   add_transient_command(app);
   add_response_command(app);
+  add_optimize_command(app);
+  add_tolerance_command(app);
+  add_fit_command(app);
   one_value_per_option(app);
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) command->footer(kFooter);
   try {

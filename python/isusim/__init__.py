@@ -1,6 +1,7 @@
 """isusim: the hydropneumatic in-arm suspension unit (ISU) damping model.
 
-The studies of the command line, from Python::
+The studies of the command line, from Python (and the design studies:
+``isusim.optimize``, ``isusim.tolerance``, ``isusim.fit``, see isusim.design)::
 
     import isusim
     cfg = isusim.Config()                           # the built-in configuration
@@ -47,6 +48,11 @@ __all__ = [
     "calibrate",
     "table_to_pandas",
     "write_table_csv",
+    "optimize",
+    "tolerance",
+    "fit",
+    "bench_loops",
+    "design",
 ]
 
 __version__ = "0.1.0"
@@ -485,3 +491,8 @@ def sweep(
     int_columns = _SWEEP_INT_COLUMNS | {k for k, _ in items if dims.get(k) == "count"}
     cols = {k: _typed_sweep_column(k, v, int_columns) for k, v in _table(tables["sweep"]).items()}
     return Result(json.loads(summary_text), {"sweep": cols})
+
+
+# Design by target (docs/design.md): optimize, tolerance, fit with the study dicts.
+from . import design  # noqa: E402
+from .design import bench_loops, fit, optimize, tolerance  # noqa: E402

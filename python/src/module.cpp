@@ -14,6 +14,7 @@ namespace isusim::python {
 void bind_config(py::module_& m);
 void bind_studies(py::module_& m);
 void bind_transient(py::module_& m);
+void bind_design(py::module_& m);
 }  // namespace isusim::python
 
 PYBIND11_MODULE(_isusim, m) {
@@ -29,4 +30,5 @@ PYBIND11_MODULE(_isusim, m) {
   isusim::python::bind_config(m);
   isusim::python::bind_studies(m);
   isusim::python::bind_transient(m);
+  isusim::python::bind_design(m);
 }

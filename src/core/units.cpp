@@ -73,6 +73,14 @@ constexpr std::array kUnits{
     UnitEntry{"l", Dimension::volume, -3, 1.0, 1.0, 0.0},
     UnitEntry{"mL", Dimension::volume, -6, 1.0, 1.0, 0.0},
     UnitEntry{"cm^3", Dimension::volume, -6, 1.0, 1.0, 0.0},
+    UnitEntry{"J", Dimension::energy, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"kJ", Dimension::energy, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"MJ", Dimension::energy, 6, 1.0, 1.0, 0.0},
+    UnitEntry{"W", Dimension::power, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"kW", Dimension::power, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"N/m", Dimension::stiffness, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"kN/m", Dimension::stiffness, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"N/mm", Dimension::stiffness, 3, 1.0, 1.0, 0.0},
 };
 
 const UnitEntry* find_unit(std::string_view symbol) {
@@ -113,6 +121,9 @@ std::string_view si_unit(Dimension dim) {
     case Dimension::time: return "s";
     case Dimension::temperature: return "K";
     case Dimension::volume: return "m^3";
+    case Dimension::energy: return "J";
+    case Dimension::power: return "W";
+    case Dimension::stiffness: return "N/m";
     case Dimension::dimensionless:
     case Dimension::count:
     case Dimension::choice:
@@ -128,8 +139,22 @@ std::string_view display_unit(Dimension dim) {
     case Dimension::pressure: return "MPa";
     case Dimension::flow: return "L/min";
     case Dimension::volume: return "L";
+    case Dimension::energy: return "kJ";
+    case Dimension::stiffness: return "kN/m";
     default: return si_unit(dim);
   }
+}
+
+std::string column_suffix(Dimension dim) {
+  std::string out;
+  for (const char c : si_unit(dim)) {
+    if (c == '/') {
+      out += '_';
+    } else if (c != '^') {
+      out += c;
+    }
+  }
+  return out.empty() ? "" : "_" + out;
 }
 
 std::string_view dimension_name(Dimension dim) {
@@ -147,6 +172,9 @@ std::string_view dimension_name(Dimension dim) {
     case Dimension::time: return "time";
     case Dimension::temperature: return "temperature";
     case Dimension::volume: return "volume";
+    case Dimension::energy: return "energy";
+    case Dimension::power: return "power";
+    case Dimension::stiffness: return "stiffness";
     case Dimension::choice: return "choice";
     case Dimension::text: return "text";
   }

@@ -12,95 +12,10 @@
 #include "isusim/core/error.h"
 #include "isusim/core/number.h"
 #include "isusim/core/units.h"
+#include "isusim/io/csv.h"
 
 namespace isusim {
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-// Splits one CSV line at `separator`; cells may be double-quoted ("" is a
-// quote inside).
-std::vector<std::string> split_csv(std::string_view line, char separator, std::string_view source, int line_no) {
-  std::vector<std::string> cells;
-  std::string cell;
-  bool quoted = false;
-  bool was_quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cell += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cell += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-      was_quoted = true;
-    } else if (c == separator) {
-      cells.push_back(was_quoted ? cell : std::string(trim(cell)));
-      cell.clear();
-      was_quoted = false;
-    } else {
-      cell += c;
-    }
-  }
-  if (quoted) throw InputError(fmt::format("{} line {}: unterminated quoted cell", source, line_no));
-  cells.push_back(was_quoted ? cell : std::string(trim(cell)));
-  return cells;
-}
-
-// The separator of a file, from its header line: ',' unless the header has no
-// comma but semicolons (a spreadsheet saved with a decimal comma, e.g. German
-// or French settings) or tabs.
-char separator_of(std::string_view header) {
-  std::size_t commas = 0;
-  std::size_t semicolons = 0;
-  std::size_t tabs = 0;
-  bool quoted = false;
-  for (const char c : header) {
-    if (c == '"') quoted = !quoted;
-    if (quoted) continue;
-    commas += c == ',' ? 1 : 0;
-    semicolons += c == ';' ? 1 : 0;
-    tabs += c == '\t' ? 1 : 0;
-  }
-  if (commas == 0 && semicolons > 0) return ';';
-  if (commas == 0 && tabs > 0) return '\t';
-  return ',';
-}
-
-// Text of a file shown in a message with the characters one cannot see made
-// visible: control bytes as \xNN, a byte-order mark, no-break or zero-width
-// spaces by name.
-std::string visible(std::string_view text) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size() && out.size() < 200; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    const std::string_view rest = text.substr(i);
-    if (rest.starts_with("\xEF\xBB\xBF")) {
-      out += "<U+FEFF byte-order mark>";
-      i += 2;
-    } else if (rest.starts_with("\xC2\xA0")) {
-      out += "<U+00A0 no-break space>";
-      i += 1;
-    } else if (rest.starts_with("\xE2\x80\x8B")) {
-      out += "<U+200B zero-width space>";
-      i += 2;
-    } else if (c < 0x20 || c == 0x7F) {
-      out += fmt::format("\\x{:02X}", c);
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out.size() < 200 ? out : out + "…";
-}
 
 struct UnitToken {
   std::string_view token;  // as in the header
@@ -145,32 +60,9 @@ std::optional<std::string_view> unit_after(std::string_view name, std::initializ
   return std::nullopt;
 }
 
-// A number cell; with `decimal_comma` (a file separated by ';' or tabs), a
-// comma is the decimal separator ("12,5").
 double parse_cell(const std::string& text, bool decimal_comma, std::string_view source, int line,
                   std::string_view column) {
-  if (text.empty()) throw InputError(fmt::format("{} line {}, column {}: empty cell", source, line, column));
-  std::string cell = text;
-  if (decimal_comma && cell.find(',') != std::string::npos) {
-    if (cell.find('.') != std::string::npos || std::count(cell.begin(), cell.end(), ',') > 1) {
-      throw InputError(fmt::format("{} line {}, column {}: \"{}\" mixes ',' and '.' (digit grouping is not read; "
-                                   "save the numbers without thousands separators)",
-                                   source, line, column, visible(text)));
-    }
-    std::replace(cell.begin(), cell.end(), ',', '.');
-  }
-  double v = 0;
-  const char* first = cell.data();
-  const char* last = cell.data() + cell.size();
-  if (first != last && *first == '+') ++first;
-  const auto [ptr, ec] = parse_double(first, last, v);
-  if (ec != std::errc() || ptr != last) {
-    throw InputError(fmt::format("{} line {}, column {}: \"{}\" is not a number", source, line, column, visible(text)));
-  }
-  if (!std::isfinite(v)) {
-    throw InputError(fmt::format("{} line {}, column {}: \"{}\" is not finite", source, line, column, visible(text)));
-  }
-  return v;
+  return parse_csv_number(text, decimal_comma, source, line, column);
 }
 
 ValveMode mode_of(Direction dir, Branch branch, double s, double s_max) {
@@ -200,13 +92,6 @@ std::string_view noise_scale_name(NoiseScale s) { return s == NoiseScale::full_s
 
 BenchData parse_bench_csv(std::string_view text, std::string_view source, PressureSign sign,
                           std::string_view sign_name) {
-  // A spreadsheet's "CSV UTF-8" starts with a byte-order mark; UTF-16 ("Unicode text") is not CSV.
-  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
-  if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
-    throw InputError(fmt::format("{}: the file is UTF-16 text (it starts with the byte-order mark {}); save it as "
-                                 "CSV (comma- or semicolon-separated, UTF-8)",
-                                 source, text.starts_with("\xFF\xFE") ? "FF FE" : "FE FF"));
-  }
   BenchData data;
   char separator = ',';
   data.source = std::string(source);
@@ -217,16 +102,12 @@ BenchData parse_bench_csv(std::string_view text, std::string_view source, Pressu
   double flow_factor = 1;
   double p_factor = 1;
 
-  int line_no = 0;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', pos), text.size());
-    const std::string_view line = trim(text.substr(pos, end - pos));
-    pos = end + 1;
-    ++line_no;
-    if (line.empty() || line.front() == '#') continue;
-    if (header.empty()) separator = separator_of(line);
-    std::vector<std::string> cells = split_csv(line, separator, source, line_no);
+  const CsvText csv = read_csv_records(text, source);
+  separator = csv.separator;
+  for (const CsvRecord& record : csv.records) {
+    const int line_no = record.line;
+    const std::string_view line = record.text;
+    const std::vector<std::string>& cells = record.cells;
     if (header.empty()) {
       header = cells;
       std::optional<std::size_t> fc;
@@ -323,15 +204,7 @@ BenchData parse_bench_csv(std::string_view text, std::string_view source, Pressu
 }
 
 BenchData read_bench_file(const std::string& path, PressureSign sign, std::string_view sign_name) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(fmt::format("{}: is a folder, not a bench CSV file", path));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the bench file", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_bench_csv(buffer.str(), path, sign, sign_name);
+  return parse_bench_csv(read_text_file(path, "bench file", "bench CSV file"), path, sign, sign_name);
 }
 
 std::vector<BenchRowModel> model_bench_points(const DamperModel& m, const std::vector<BenchPoint>& points) {

@@ -240,6 +240,11 @@ StudyResult response_study(const UnitParams& p, const std::vector<double>& frequ
   r.summary["static_stiffness_N_m"] = lim.static_stiffness_N_m;
   r.summary["oil_column_stiffness_N_m"] = lim.oil_column_stiffness_N_m;
   r.summary["amplitude_m"] = A;
+  const auto peak = std::max_element(points.begin(), points.end(), [](const ResponsePoint& a, const ResponsePoint& b) {
+    return a.loss_angle_deg < b.loss_angle_deg;
+  });
+  r.summary["loss_angle_max_deg"] = peak->loss_angle_deg;
+  r.summary["loss_angle_max_frequency_Hz"] = peak->frequency_Hz;
   r.summary["cycles"] = p.simulation.cycles;
   r.summary["points"] = pts;
   r.tables["response"] = std::move(t);

@@ -35,9 +35,14 @@ struct ResponseLimits {
 };
 ResponseLimits response_limits(const HydraulicModel& m);
 
+/// The frequencies and the amplitude of `isusim response` when not given.
+inline constexpr std::string_view kDefaultResponseFrequencies = "0.1 Hz:20 Hz:30";
+inline constexpr double kDefaultResponseAmplitude_m = 0.01;
+
 /// The frequency response to a sine of `amplitude_m` about SP at each
 /// frequency (docs/model.md §11), on `threads` threads: table "response" and
-/// {"points": [...]} with the keys of `isusim response`.
+/// {"points": [...]} with the keys of `isusim response`, after the limits of
+/// the linearisation and the largest loss angle with its frequency.
 /// @throws InputError if the sine leaves the travel or a frequency is out of range.
 /// `amplitude_name` names the amplitude in messages ("--amplitude").
 StudyResult response_study(const UnitParams& p, const std::vector<double>& frequencies_Hz, double amplitude_m,
