@@ -1,7 +1,8 @@
 """isusim: the hydropneumatic in-arm suspension unit (ISU) damping model.
 
 The studies of the command line, from Python (and the design studies:
-``isusim.optimize``, ``isusim.tolerance``, ``isusim.fit``, see isusim.design)::
+``isusim.optimize``, ``isusim.tolerance``, ``isusim.fit``, see isusim.design;
+the time domain: ``isusim.transient``, ``isusim.response``, see isusim.transient)::
 
     import isusim
     cfg = isusim.Config()                           # the built-in configuration
@@ -53,6 +54,12 @@ __all__ = [
     "fit",
     "bench_loops",
     "design",
+    "transient",
+    "response",
+    "force_velocity",
+    "stiffening_finding",
+    "bode_figure",
+    "force_velocity_figure",
 ]
 
 __version__ = "0.1.0"
@@ -496,3 +503,13 @@ def sweep(
 # Design by target (docs/design.md): optimize, tolerance, fit with the study dicts.
 from . import design  # noqa: E402
 from .design import bench_loops, fit, optimize, tolerance  # noqa: E402
+
+# The unit in the time domain (docs/model.md §11): transient runs, frequency responses.
+from .transient import (  # noqa: E402
+    bode_figure,
+    force_velocity,
+    force_velocity_figure,
+    response,
+    stiffening_finding,
+    transient,
+)

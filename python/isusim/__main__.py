@@ -1,6 +1,7 @@
 """Command line of the Python package: ``python3 -m isusim paper --out DIR`` (the
-paper's studies) and ``python3 -m isusim plot DIR`` (the figures of a run of
-``isusim``; what ``isusim ... --plot`` runs)."""
+paper's studies), ``python3 -m isusim plot DIR`` (the figures of a run of
+``isusim``; what ``isusim ... --plot`` runs) and ``python3 -m isusim motions
+--out DIR`` (the bump and random-road motion files, python/isusim/road.py)."""
 
 from __future__ import annotations
 
@@ -20,9 +21,18 @@ def main(argv=None) -> int:
     p.add_argument("--threads", type=int, default=None, help="threads of the sweep (default: all cores)")
     pl = sub.add_parser("plot", help="draw the figures of the isusim run in DIR (read from DIR/manifest.json) as PNG")
     pl.add_argument("dir", metavar="DIR", help="output folder of a run of isusim (its -o)")
+    mo = sub.add_parser("motions", help="write the bump and the seeded random-road motion CSVs (t_s,W_D_m) into DIR")
+    mo.add_argument("--out", default="examples/motions", help="output folder (default: examples/motions)")
+    mo.add_argument("--seed", type=int, default=14, help="seed of the random road (default: 14)")
     args = parser.parse_args(argv)
     if args.command == "plot":
         return _plot(args.dir)
+    if args.command == "motions":
+        from isusim import road
+
+        for path in road.write_examples(args.out, seed=args.seed):
+            print(f"wrote {path}")
+        return 0
 
     from isusim import paper
 
