@@ -21,6 +21,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(SUNDIALS REQUIRED)
 # NLopt (Debian's libnlopt-cxx-dev): the C++ header over the C library. Its
 # CMake package is installed twice (nlopt/, nlopt_cxx/); either target works.
 find_package(NLopt REQUIRED)
@@ -49,7 +50,8 @@ endif()
 # The library, one folder per layer (docs/model.md): core (units, conventions,
 # errors), config (the validated parameters), unit (the physical parts of the
 # suspension unit), motion (prescribed wheel motions), quasistatic (stepping the
-# quasi-static cycle), studies (what the commands compute), design (optimisation,
+# quasi-static cycle), transient (the time-domain unit and its CVODE
+# integration), studies (what the commands compute), design (optimisation,
 # tolerance analysis and fits of design studies), io (tables and files).
 # Compiled once (position-independent objects) into the static isusim_core, which
 # the command line, the tests and the Python extension link, and into the shared
@@ -66,11 +68,17 @@ add_library(isusim_objects OBJECT
   src/unit/nitrogen.cpp
   src/unit/unit.cpp
   src/motion/motion.cpp
+  src/motion/motion_file.cpp
+  src/motion/wheel_input.cpp
   src/quasistatic/cycle.cpp
+  src/transient/hydraulic_model.cpp
+  src/transient/integrator.cpp
+  src/transient/transient.cpp
   src/studies/studies.cpp
   src/studies/bench_data.cpp
   src/studies/calibration.cpp
   src/studies/gas.cpp
+  src/studies/transient_study.cpp
   src/studies/least_squares.cpp
   src/studies/registry.cpp
   src/design/study.cpp
@@ -93,6 +101,7 @@ function(isusim_core_usage target)
   target_link_libraries(${target}
     PUBLIC fmt::fmt nlohmann_json::nlohmann_json Boost::headers Threads::Threads
     PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus> Ceres::ceres ${ISUSIM_NLOPT_TARGET}
+            SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
             $<BUILD_INTERFACE:isusim_warnings>)
 endfunction()
 isusim_core_usage(isusim_objects)
@@ -118,6 +127,7 @@ add_executable(isusim
   apps/isusim/cmd_sweep.cpp
   apps/isusim/cmd_calibrate.cpp
   apps/isusim/cmd_gas.cpp
+  apps/isusim/cmd_transient.cpp
   apps/isusim/cmd_optimize.cpp
   apps/isusim/cmd_tolerance.cpp
   apps/isusim/cmd_fit.cpp

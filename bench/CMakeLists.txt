@@ -10,4 +10,5 @@ endfunction()
 
 isusim_add_bench(bench_gas)
 isusim_add_bench(bench_model)
+isusim_add_bench(bench_transient)
 isusim_add_bench(bench_design)

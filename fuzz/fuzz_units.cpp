@@ -21,6 +21,7 @@ constexpr Dimension kDimensions[] = {
     Dimension::pressure,      Dimension::force,     Dimension::density,  Dimension::flow,
     Dimension::frequency,     Dimension::velocity,  Dimension::time,     Dimension::temperature,
     Dimension::energy,        Dimension::power,     Dimension::stiffness, Dimension::choice,
+    Dimension::volume,
 };
 constexpr std::size_t kCount = sizeof(kDimensions) / sizeof(kDimensions[0]);
 

@@ -16,11 +16,25 @@ namespace {
 nlohmann::ordered_json config_json(const config::Config& c) {
   c.resolve();  // the same validation as the TOML form
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  const auto choice_of = [&](std::string_view key) {
+    const std::optional<config::RawValue> v = c.get(key);
+    const config::KeySpec* s = config::find_key(key);
+    return v ? v->text : s ? std::string(s->default_value) : std::string();
+  };
+  const auto is_set = [&](std::string_view key) { return c.get(key).has_value(); };
   for (const config::KeySpec& k : config::key_table()) {
     nlohmann::ordered_json e{{"value", nullptr}, {"si", nullptr}, {"unit", std::string(units::si_unit(k.dim))},
                              {"origin", nullptr}};
-    const std::optional<config::RawValue> v = c.get(k.key);
-    const bool choice = k.dim == units::Dimension::choice;
+    std::optional<config::RawValue> v = c.get(k.key);
+    // A key with a default that applies only under some choices is not in the
+    // built-in file; where it applies (and its exclusive partner is not
+    // given) it has its default.
+    if (!v && !k.default_value.empty() && !k.applies_when.empty() && k.dim != units::Dimension::choice &&
+        (k.exclusive_with.empty() || !is_set(k.exclusive_with)) &&
+        config::condition_holds(k.applies_when, choice_of, is_set)) {
+      v = config::RawValue{std::string(k.default_value), true, "built-in"};
+    }
+    const bool choice = k.dim == units::Dimension::choice || k.dim == units::Dimension::text;
     if (v) {
       e["value"] = v->text;
       if (choice) {
@@ -36,7 +50,9 @@ nlohmann::ordered_json config_json(const config::Config& c) {
       e["si"] = std::string(k.default_value);
       e["origin"] = "built-in";
     } else {
-      e["origin"] = !k.derived.empty()          ? "derived: " + std::string(k.derived)
+      const bool applies = config::condition_holds(k.applies_when, choice_of, is_set);
+      e["origin"] = !applies                    ? "applies only with " + config::condition_text(k.applies_when)
+                    : !k.derived.empty()        ? "derived: " + std::string(k.derived)
                     : !k.exclusive_with.empty() ? "not set: " + std::string(k.exclusive_with) + " is given"
                                                 : std::string("not set");
     }

@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
   add_sweep_command(app);
   add_calibrate_command(app);
   add_gas_command(app);
+  add_transient_command(app);
+  add_response_command(app);
   add_optimize_command(app);
   add_tolerance_command(app);
   add_fit_command(app);

@@ -1,7 +1,8 @@
 """isusim: the hydropneumatic in-arm suspension unit (ISU) damping model.
 
 The studies of the command line, from Python (and the design studies:
-``isusim.optimize``, ``isusim.tolerance``, ``isusim.fit``, see isusim.design)::
+``isusim.optimize``, ``isusim.tolerance``, ``isusim.fit``, see isusim.design;
+the time domain: ``isusim.transient``, ``isusim.response``, see isusim.transient)::
 
     import isusim
     cfg = isusim.Config()                           # the built-in configuration
@@ -53,6 +54,12 @@ __all__ = [
     "fit",
     "bench_loops",
     "design",
+    "transient",
+    "response",
+    "force_velocity",
+    "stiffening_finding",
+    "bode_figure",
+    "force_velocity_figure",
 ]
 
 __version__ = "0.1.0"
@@ -109,6 +116,8 @@ class KeySpec:
         """The allowed range as text, e.g. "(0, 0.5]" (SI)."""
         if self.dimension == "choice":
             return "|".join(self.choices)
+        if self.dimension == "text":
+            return "a file path"
         lo = "[" if self.min_inclusive else "("
         hi = "]" if self.max_inclusive else ")"
         return f"{lo}{self.min:g}, {self.max:g}{hi}"
@@ -185,7 +194,8 @@ class Config:
                 text = f.read()
         except OSError as e:
             raise InputError(f"{where}: cannot open the file ({e.strerror})") from None
-        self._c.merge_toml(text, name)  # messages name the file, line and column
+        # messages name the file, line and column; a relative motion.file is taken from the file's directory
+        self._c.merge_toml(text, name, os.path.dirname(name))
         return self
 
     def merge_toml(self, text: str, origin: str = "<string>") -> "Config":
@@ -493,3 +503,13 @@ def sweep(
 # Design by target (docs/design.md): optimize, tolerance, fit with the study dicts.
 from . import design  # noqa: E402
 from .design import bench_loops, fit, optimize, tolerance  # noqa: E402
+
+# The unit in the time domain (docs/model.md §11): transient runs, frequency responses.
+from .transient import (  # noqa: E402
+    bode_figure,
+    force_velocity,
+    force_velocity_figure,
+    response,
+    stiffening_finding,
+    transient,
+)

@@ -68,6 +68,11 @@ constexpr std::array kUnits{
     UnitEntry{"min", Dimension::time, 0, 60.0, 1.0, 0.0},
     UnitEntry{"K", Dimension::temperature, 0, 1.0, 1.0, 0.0},
     UnitEntry{"degC", Dimension::temperature, 0, 1.0, 1.0, 273.15},
+    UnitEntry{"m^3", Dimension::volume, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"L", Dimension::volume, -3, 1.0, 1.0, 0.0},
+    UnitEntry{"l", Dimension::volume, -3, 1.0, 1.0, 0.0},
+    UnitEntry{"mL", Dimension::volume, -6, 1.0, 1.0, 0.0},
+    UnitEntry{"cm^3", Dimension::volume, -6, 1.0, 1.0, 0.0},
     UnitEntry{"J", Dimension::energy, 0, 1.0, 1.0, 0.0},
     UnitEntry{"kJ", Dimension::energy, 3, 1.0, 1.0, 0.0},
     UnitEntry{"MJ", Dimension::energy, 6, 1.0, 1.0, 0.0},
@@ -115,12 +120,14 @@ std::string_view si_unit(Dimension dim) {
     case Dimension::velocity: return "m/s";
     case Dimension::time: return "s";
     case Dimension::temperature: return "K";
+    case Dimension::volume: return "m^3";
     case Dimension::energy: return "J";
     case Dimension::power: return "W";
     case Dimension::stiffness: return "N/m";
     case Dimension::dimensionless:
     case Dimension::count:
-    case Dimension::choice: return "";
+    case Dimension::choice:
+    case Dimension::text: return "";
   }
   return "";
 }
@@ -131,6 +138,7 @@ std::string_view display_unit(Dimension dim) {
     case Dimension::angle: return "deg";
     case Dimension::pressure: return "MPa";
     case Dimension::flow: return "L/min";
+    case Dimension::volume: return "L";
     case Dimension::energy: return "kJ";
     case Dimension::stiffness: return "kN/m";
     default: return si_unit(dim);
@@ -163,10 +171,12 @@ std::string_view dimension_name(Dimension dim) {
     case Dimension::velocity: return "velocity";
     case Dimension::time: return "time";
     case Dimension::temperature: return "temperature";
+    case Dimension::volume: return "volume";
     case Dimension::energy: return "energy";
     case Dimension::power: return "power";
     case Dimension::stiffness: return "stiffness";
     case Dimension::choice: return "choice";
+    case Dimension::text: return "text";
   }
   return "";
 }

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "isusim/studies/studies.h"
+#include "isusim/studies/transient_study.h"
 
 namespace isusim {
 namespace {
@@ -15,6 +16,12 @@ json run_cycle_study(const config::Config& c) { return cycle_study(c.resolve(), 
 json run_damper_study(const config::Config& c) { return damper_study(c.resolve()).summary; }
 json run_static_study(const config::Config& c) { return static_study(c.resolve()).summary; }
 json run_spring_study(const config::Config& c) { return spring_study(c.resolve()).summary; }
+json run_transient_study(const config::Config& c) { return transient_study(c.resolve(), false).summary; }
+json run_response_study(const config::Config& c) {
+  return response_study(c.resolve(), parse_frequencies(kDefaultResponseFrequencies, "response"),
+                        kDefaultResponseAmplitude_m)
+      .summary;
+}
 
 constexpr std::string_view kCycleMetrics =
     "energy_J power_W wheel_force_max_N wheel_force_min_N flow_max_m3_s flow_min_m3_s charge_pressure_Pa "
@@ -38,12 +45,27 @@ constexpr std::string_view kSpringMetrics =
     "stresses_at_choke.stress_IV_Pa stresses_at_flat.stress_OM_Pa stresses_at_flat.stress_I_Pa "
     "stresses_at_flat.stress_II_Pa stresses_at_flat.stress_III_Pa stresses_at_flat.stress_IV_Pa";
 
-// One line per study. The time-domain and vehicle studies join here as they land.
+constexpr std::string_view kTransientMetrics =
+    "energy_J damper_dissipation_J friction_dissipation_J oil_convected_J gas_heat_J oil_energy_change_J "
+    "gas_energy_change_J energy_balance_residual_J wheel_force_max_N wheel_force_min_N main_pressure_max_Pa "
+    "main_pressure_min_Pa gas_pressure_max_Pa flow_max_m3_s flow_min_m3_s opening_max_m vapour_pressure_Pa "
+    "window_start_s window_end_s frequency_Hz periodicity_residual charge_pressure_Pa bulk_modulus_Pa "
+    "transition_pressure_Pa relative_tolerance";
+constexpr std::string_view kResponseMetrics =
+    "static_force_N static_stiffness_N_m oil_column_stiffness_N_m amplitude_m loss_angle_max_deg "
+    "loss_angle_max_frequency_Hz";
+
+// One line per study. The vehicle studies join here as they land.
 constexpr std::array kStudies{
     RegisteredStudy{"cycle", "the quasi-static wheel-motion cycle (isusim cycle)", kCycleMetrics, &run_cycle_study},
     RegisteredStudy{"damper", "the damper's p-Q characteristic (isusim damper)", kDamperMetrics, &run_damper_study},
     RegisteredStudy{"static", "the undamped spring characteristic (isusim static)", kStaticMetrics, &run_static_study},
     RegisteredStudy{"spring", "the disc-spring stack (isusim spring)", kSpringMetrics, &run_spring_study},
+    RegisteredStudy{"transient", "the configured wheel motion through the time-domain unit (isusim transient)",
+                    kTransientMetrics, &run_transient_study},
+    RegisteredStudy{"response",
+                    "the frequency response to a 10 mm sine about SP, 0.1 to 20 Hz (isusim response's defaults)",
+                    kResponseMetrics, &run_response_study},
 };
 
 std::vector<std::string_view> split_words(std::string_view text) {

@@ -25,10 +25,12 @@ enum class Dimension {
   velocity,       ///< m/s
   time,           ///< s
   temperature,    ///< K (absolute)
+  volume,         ///< m^3
   energy,         ///< J (summary metrics: damping energy)
   power,          ///< W (summary metrics: absorbed power)
   stiffness,      ///< N/m (summary metrics: spring rate)
   choice,         ///< one of a list of words
+  text,           ///< free text, such as a file path (no unit, no range)
 };
 
 /// The SI unit symbol in which the library holds a value of this dimension.
