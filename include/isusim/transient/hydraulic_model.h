@@ -65,9 +65,9 @@ struct HydraulicModel {
   std::array<double, 2> choke_drop_Pa{};    ///< loading branch reaches s_max
   std::array<double, 2> unchoke_drop_Pa{};  ///< unloading branch leaves s_max
   std::array<double, 2> crack_difference_Pa{};  ///< |dp| at which D reaches the crack drop
-  /// M, the resolution of the drop D by the integration, 10 (rtol + atol) p_g0
+  /// M, the resolution of the drop D by the integration, 100 (rtol + atol) p_g0
   /// (the noise of the computed D where it is stationary is a few local
-  /// errors (rtol + atol) p; 10 of them is clear of it and still far below
+  /// errors (rtol + atol) p; 100 of them is clear of it and still far below
   /// the dead band's width and the transition pressure):
   /// the memory moves at a turning point only beyond M past its band, and a
   /// regime is reported left only M past its bound, so that the integration's
