@@ -17,7 +17,11 @@ draws one PNG per kind of table:
 - ``history.csv``, ``pareto.csv`` (``isusim optimize``): ``convergence.png``, ``pareto.png``;
   ``histograms.csv``, ``sensitivity.csv`` (``isusim tolerance``): ``histograms.png``,
   ``sensitivity.png``; ``residuals.csv`` (``isusim fit``): ``residuals.png``
-  (isusim/design_plot.py).
+  (isusim/design_plot.py);
+- ``transient.csv`` (``isusim transient``): W_D and F_w against time ->
+  ``transient_time.png``, the force-displacement loop -> ``transient_loop.png``;
+- ``response.csv`` (``isusim response``): dynamic stiffness and loss angle against
+  frequency with the static and oil-column limits -> ``response_bode.png``.
 
 Each PNG is written to a temporary name and renamed when complete, and is
 added to the manifest's list of files, so that a later run in the folder
@@ -293,6 +297,76 @@ def plot_calibration_run(plt, out_dir: str, run: dict) -> str:
     return _atomic_write(out_dir, "calibration_fit.png", lambda path: plot_calibration(points, path))
 
 
+def plot_transient(plt, out_dir: str, run: dict) -> list:
+    """A run of `isusim transient`: W_D and F_w against time, and the
+    force-displacement loop (the window of the energies marked)."""
+    path = os.path.join(out_dir, "transient.csv")
+    t = read_table(path)
+    time = _column(t, "t_s", path)
+    w = _scaled(t, "W_D_m", path)
+    f = _scaled(t, "F_w_N", path)
+    f0 = _scaled(t, "F_w_undamped_N", path)
+    summary = _summary(out_dir, "transient")
+    start = summary.get("window_start_s", time[0] if time else 0.0)
+    fig, (ax, ax2) = plt.subplots(2, 1, sharex=True, figsize=(9, 7))
+    ax.plot(time, w, "-", color="tab:blue", lw=1.0)
+    ax.set_ylabel(_label("W_D_m", "wheel displacement W_D"))
+    ax.grid(True, alpha=0.3)
+    ax2.plot(time, f0, "--", color="0.45", lw=1.0, label="undamped F_w_undamped")
+    ax2.plot(time, f, "-", color="tab:red", lw=1.0, label="F_w")
+    ax2.set_xlabel(_label("t_s", "time"))
+    ax2.set_ylabel(_label("F_w_N", "wheel force F_w"))
+    if time and start > time[0]:
+        for a in (ax, ax2):
+            a.axvspan(start, time[-1], color="0.9", zorder=0)
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(fontsize=9, loc="best")
+    kind = summary.get("motion_kind", "?")
+    title = f"Time-domain unit, motion.kind = {kind}"
+    if run.get("complete") is False:
+        title += f" ({run.get('status', 'incomplete')})"
+    ax.set_title(title)
+    fig.tight_layout()
+    first = _save(fig, out_dir, "transient_time.png")
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    inside = [i for i, x in enumerate(time) if x >= start]
+    ax.plot(w, f0, "--", color="0.45", lw=1.0, label="undamped F_w_undamped")
+    if len(inside) < len(time):
+        ax.plot(w, f, "-", color="0.75", lw=0.8, label="before the window")
+    ax.plot([w[i] for i in inside], [f[i] for i in inside], "-", color="tab:blue", lw=1.3,
+            label="F_w in the window of the energies")
+    ax.set_xlabel(_label("W_D_m", "wheel travel W_D (jounce positive)"))
+    ax.set_ylabel(_label("F_w_N", "wheel force F_w"))
+    energy = f", input work {summary['energy_J'] / 1e3:.4g} kJ" if "energy_J" in summary else ""
+    second = _finish(plt, fig, ax, out_dir, "transient_loop.png", "Force-displacement loop" + energy, run,
+                     legend={"loc": "best", "framealpha": 0.9})
+    return [first, second]
+
+
+def plot_response(plt, out_dir: str, run: dict) -> str:
+    """A run of `isusim response`: the Bode-style figure of isusim/transient.py,
+    with the damper's corner where the oil-column finding can be computed."""
+    from types import SimpleNamespace
+
+    from .transient import bode_figure, stiffening_finding
+
+    path = os.path.join(out_dir, "response.csv")
+    t = read_table(path)
+    for name in ("frequency_Hz", "stiffness_N_m", "loss_angle_deg", "cracked"):
+        _column(t, name, path)
+    t["cracked"] = [str(c).lower() for c in t["cracked"]]
+    summary = {"static_stiffness_N_m": float("nan"), "oil_column_stiffness_N_m": float("nan"),
+               **_summary(out_dir, "response")}
+    resp = SimpleNamespace(tables={"response": t}, summary=summary)
+    limits = math.isfinite(summary["static_stiffness_N_m"]) and math.isfinite(summary["oil_column_stiffness_N_m"])
+    finding = stiffening_finding(resp) if limits and len(t["frequency_Hz"]) >= 3 else None
+    title = f"Frequency response ({run.get('status', 'incomplete')})" if run.get("complete") is False else None
+    fig = bode_figure(plt, resp, title=title, finding=finding)
+    out = _save(fig, out_dir, "response_bode.png")
+    plt.close(fig)
+    return out
+
 def _design_figure(csv_name: str, png: str, function: str) -> Callable:
     """A figure of the design commands (isusim/design_plot.py) as a figure of a run."""
 
@@ -314,6 +388,9 @@ FIGURES: tuple[tuple[str, Callable], ...] = (
     ("spring.csv", plot_spring),
     ("bench.csv", plot_bench),
     ("calibration.csv", plot_calibration_run),
+    # isusim transient, response (docs/model.md §11)
+    ("transient.csv", plot_transient),
+    ("response.csv", plot_response),
     # isusim optimize, tolerance, fit (docs/design.md)
     ("history.csv", _design_figure("history.csv", "convergence.png", "plot_convergence")),
     ("pareto.csv", _design_figure("pareto.csv", "pareto.png", "plot_pareto")),
@@ -383,7 +460,10 @@ def plot_run(out_dir: str) -> list:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    written = [draw(plt, out_dir, run) for _, draw in todo]
+    written = []
+    for _, draw in todo:
+        out = draw(plt, out_dir, run)
+        written += out if isinstance(out, list) else [out]
     if manifest is not None:
         _add_to_manifest(out_dir, manifest, written)
     return written

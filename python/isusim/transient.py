@@ -184,7 +184,7 @@ def bode_figure(plt, resp, title: Optional[str] = None, finding: Optional[Stiffe
     b.semilogx(f, phi, "o-", color="tab:green", ms=4)
     b.set_ylabel("loss angle arg(F1 / W1) (deg)")
     b.set_xlabel("frequency (Hz)")
-    if finding is not None:
+    if finding is not None and f.min() < finding.corner_Hz < f.max():  # a peak at an end is no corner
         for ax in (a, b):
             ax.axvline(finding.corner_Hz, color="tab:orange", lw=1, ls="-.")
         b.annotate(f"damper's corner {finding.corner_Hz:.2g} Hz", (finding.corner_Hz, finding.loss_angle_at_corner_deg),
