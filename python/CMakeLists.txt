@@ -67,6 +67,13 @@ if(ISUSIM_BUILD_TESTS)
                    ${CMAKE_SOURCE_DIR}/tests/python/test_plot.py)
   set_tests_properties(python_bindings python_paper_smoke python_design python_cli_files PROPERTIES
                        ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python" TIMEOUT 300)
+  # The time-domain unit: bindings against the command line, the finding, figures, motion files, examples.
+  add_test(NAME python_transient
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_transient.py)
+  set_tests_properties(python_transient PROPERTIES
+                       ENVIRONMENT "${ISUSIM_PY_TEST_ENV};ISUSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+                       LABELS "python" TIMEOUT 300)
   # The examples of README.md and python/README.md, run as written (tests/docs/test_readme.py).
   add_test(NAME docs_examples
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/docs/test_readme.py)

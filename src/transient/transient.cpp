@@ -260,7 +260,8 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   };
 
   if (!times.empty() && times.front() <= t0) emit(t0);
-  while (true) {
+  // Until the end (an event located at the stop time itself also ends the run).
+  while (integ.time() < t_end) {
     const StepEnd end = integ.step(t_end);
     const double t = integ.time();
     check_finite(t, integ.state());
