@@ -52,6 +52,9 @@ def main(argv=None) -> int:
         return 1
     for f in out["findings"]:
         print(f"finding {f.number}: {'shown' if f.shown else 'NOT shown'}: {f.statement}")
+    d = out["dynamics"].finding
+    print(f"time domain: {'shown' if d.shown else 'NOT shown'}: the oil column stiffens the unit above the damper's "
+          f"corner ({d.corner_Hz:.3g} Hz; {d.stiffness_low_N_m / 1e3:.1f} -> {d.stiffness_top_N_m / 1e3:.0f} kN/m)")
     print(f"paper: {out['elapsed_s']:.2f} s; report: {out['report']}")
     return 0
 

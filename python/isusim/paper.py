@@ -9,6 +9,10 @@ Figures: Fig. 11 (p_d against Q0, flow swept 0 -> +Qmax -> 0 -> -Qmax -> 0, with
 zoomed panels), Fig. 12a (F_w-W_D orbits for f = 0.5, 0.7, 1.0 Hz at d1 = 4 mm),
 Fig. 12b (orbits for d1 = 3..6 mm at the lowest frequency), Fig. 13a (cracking
 flow against d1), Fig. 13b (E_D against d1 for the three frequencies).
+The unit in the time domain (docs/model.md §11): the Bode-style frequency
+response (stiffness and loss angle, 0.1-20 Hz) and the force-velocity
+characteristic, with the oil-column stiffening finding computed from the data
+(dynamics.json).
 """
 
 from __future__ import annotations
@@ -23,6 +27,8 @@ from typing import Optional
 import numpy as np
 
 import isusim
+from isusim.transient import (ForceVelocity, StiffeningFinding, bode_figure, force_velocity,
+                              force_velocity_figure, response, stiffening_finding)
 from isusim import Config, write_table_csv
 
 # The paper's studies (Section 4.2, docs/model.md §10).
@@ -516,6 +522,80 @@ def fig13(plt, data: Data, out_dir):
 # --------------------------------------------------------------------------- report
 
 
+# --- the unit in the time domain (docs/model.md §11) -------------------------------------
+
+RESPONSE_FREQUENCIES = "0.1 Hz:20 Hz:30"   # the Bode figure: 30 log-spaced frequencies
+RESPONSE_AMPLITUDE = "10 mm"
+FORCE_VELOCITY_FREQUENCY = "2 Hz"
+DYNAMICS_TOLERANCE = 1e-10                # simulation.relative_tolerance of the dynamics (at most)
+FORCE_VELOCITY_AMPLITUDES = ("2 mm", "5 mm", "10 mm", "15 mm", "20 mm", "30 mm", "40 mm")
+
+
+@dataclass
+class Dynamics:
+    response: isusim.Result
+    finding: StiffeningFinding
+    force_velocity: ForceVelocity
+    elapsed_s: float
+
+
+def compute_dynamics(cfg: Config, threads: Optional[int] = None) -> Dynamics:
+    """The frequency response about SP and the force-velocity characteristic of the configured unit."""
+    t0 = time.perf_counter()
+    # The loop of a small sine at a low frequency encloses under a joule while the gas stores and returns
+    # hundreds: its energy balance needs a tight tolerance to close (the stiffness and loss angle agree to
+    # four digits from 1e-6 on; docs/model.md §11, "Energy balance").
+    cfg = cfg.copy()
+    if float(cfg.get("simulation.relative_tolerance")) > DYNAMICS_TOLERANCE:
+        cfg.set("simulation.relative_tolerance", DYNAMICS_TOLERANCE)
+    resp = response(cfg, frequencies=RESPONSE_FREQUENCIES, amplitude=RESPONSE_AMPLITUDE, threads=threads)
+    fv = force_velocity(cfg, frequency=FORCE_VELOCITY_FREQUENCY, amplitudes=FORCE_VELOCITY_AMPLITUDES,
+                                  threads=threads)
+    return Dynamics(resp, stiffening_finding(resp), fv, time.perf_counter() - t0)
+
+
+def fig_dynamics(plt, dyn: Dynamics, cfg: Config, out_dir) -> list:
+    """The two plots a damper test rig produces: the Bode-style frequency response and
+    the force-velocity characteristic (with their CSVs)."""
+    isusim.write_table_csv(dyn.response["response"], os.path.join(out_dir, "dynamics_response.csv"))
+    isusim.write_table_csv(dyn.force_velocity.table(), os.path.join(out_dir, "dynamics_force_velocity.csv"))
+    d1 = cfg.get("damper.orifice_diameter")
+    fig = bode_figure(plt, dyn.response, finding=dyn.finding,
+                                title=f"Frequency response to a sine of {RESPONSE_AMPLITUDE} about SP (d1 = {d1})")
+    a = _save(fig, out_dir, "dynamics_bode")
+    plt.close(fig)
+    fig = force_velocity_figure(plt, dyn.force_velocity,
+                                          title=f"Force-velocity characteristic at {FORCE_VELOCITY_FREQUENCY} "
+                                                f"(d1 = {d1}, amplitudes {FORCE_VELOCITY_AMPLITUDES[0]} to "
+                                                f"{FORCE_VELOCITY_AMPLITUDES[-1]})")
+    b = _save(fig, out_dir, "dynamics_force_velocity")
+    plt.close(fig)
+    return [a, b]
+
+
+def _dynamics_html(dyn: Dynamics) -> str:
+    f = dyn.finding
+    numbers = "<br>".join(f"{html.escape(a)}: <b>{html.escape(b)}</b>" for a, b in f.numbers)
+    cls = "yes" if f.shown else "no"
+    pts = dyn.response.summary["points"]
+    worst = max(abs(p["energy_balance_residual_J"]) / p["energy_J"] for p in pts if p["energy_J"] > 0)
+    cav = [p["frequency_Hz"] for p in pts if p["cavitation"]]
+    return (
+        "<p>The time-domain unit (compressible main-chamber oil, docs/model.md §11) driven by sines of "
+        f"{html.escape(RESPONSE_AMPLITUDE)} about SP at {len(pts)} frequencies from 0.1 to 20 Hz "
+        f"(<code>isusim response --frequencies \"{html.escape(RESPONSE_FREQUENCIES)}\"</code>), and at "
+        f"{html.escape(FORCE_VELOCITY_FREQUENCY)} over amplitudes (the force-velocity characteristic), in "
+        f"{dyn.elapsed_s:.2f} s at a relative tolerance of at most {DYNAMICS_TOLERANCE:g}. Largest "
+        f"energy-balance residual of the response: {worst:.1e} of the input work; "
+        + (f"<b>cavitation at {', '.join(f'{x:.3g}' for x in cav)} Hz</b>." if cav else "no point cavitates.")
+        + "</p><table><thead><tr><th>finding</th><th>criterion (computed)</th><th>verdict</th><th>numbers</th>"
+        "</tr></thead><tbody><tr><td>At the default bulk modulus the oil column stiffens the unit above the "
+        "damper's corner: the loss angle peaks, then the stiffness rises towards the oil column's and the loss "
+        "angle falls.<br><small>dynamics_bode</small></td>"
+        f"<td>{html.escape(f.criterion)}</td><td class='{cls}'>{'shown' if f.shown else 'NOT shown'}</td>"
+        f"<td>{numbers}</td></tr></tbody></table>")
+
+
 # --- ideal gas against real nitrogen (docs/nitrogen.md) ---------------------------------
 
 GAS_CASES = (  # label, overrides of the [gas] section
@@ -656,7 +736,7 @@ def _table_html(header, rows) -> str:
 
 
 def write_report(data: Data, found: list[Finding], figures: list, out_dir: str, elapsed_s: float,
-                 gas: Optional[list] = None) -> str:
+                 gas: Optional[list] = None, dyn: Optional[Dynamics] = None) -> str:
     keys = isusim.key_table()
     key_rows = []
     for k in keys:
@@ -706,6 +786,8 @@ Summary: <b>{sum(f.shown for f in found)} of {len(found)}</b> findings of the pa
 <h2>Validity: cavitation</h2>
 {_validity_html(validity(data))}
 
+{"<h2>The unit in the time domain: the oil column (docs/model.md §11)</h2>" + _dynamics_html(dyn) if dyn else ""}
+
 <h2>Figures</h2>
 {figs}
 <p>Data of the figures (CSV, SI units as in the column suffixes): {', '.join(f"<a href='{c}'>{c}</a>" for c in csvs)}.</p>
@@ -748,11 +830,19 @@ def run(out_dir: str, cfg: Optional[Config] = None, threads: Optional[int] = Non
     figures.extend(fig13(plt, data, out_dir))
     gas = compute_gas(cfg)
     figures.append(fig_gas(plt, gas, cfg, out_dir))
+    dyn = compute_dynamics(cfg, threads)
+    figures.extend(fig_dynamics(plt, dyn, cfg, out_dir))
+    f = dyn.finding
+    with open(os.path.join(out_dir, "dynamics.json"), "w", encoding="utf-8") as fp:
+        json.dump({"finding": "oil-column stiffening above the damper's corner", "criterion": f.criterion,
+                   "shown": f.shown, "numbers": dict(f.numbers), "corner_Hz": f.corner_Hz,
+                   "static_stiffness_N_m": f.static_stiffness_N_m,
+                   "oil_column_stiffness_N_m": f.oil_column_stiffness_N_m, "elapsed_s": dyn.elapsed_s}, fp, indent=2)
     with open(os.path.join(out_dir, "findings.json"), "w", encoding="utf-8") as f:
         json.dump([{"number": x.number, "statement": x.statement, "figure": x.figure, "criterion": x.criterion,
                     "shown": x.shown, "numbers": dict(x.numbers), "note": x.note} for x in found], f, indent=2)
     with open(os.path.join(out_dir, "config.toml"), "w", encoding="utf-8") as f:
         f.write(cfg.to_toml())
     elapsed = time.perf_counter() - t0
-    report = write_report(data, found, figures, out_dir, elapsed, gas)
-    return {"report": report, "figures": figures, "findings": found, "elapsed_s": elapsed}
+    report = write_report(data, found, figures, out_dir, elapsed, gas, dyn)
+    return {"report": report, "figures": figures, "findings": found, "dynamics": dyn, "elapsed_s": elapsed}

@@ -13,6 +13,9 @@ FILES = [
     "fig13b_energy.png", "fig13b_energy.svg",
     "fig11_damper_full.csv", "fig11_damper_zoom.csv", "fig12a_orbits.csv", "fig12a_events.csv",
     "fig12b_orbits.csv", "fig12b_events.csv", "fig13_sweep.csv", "fig13a_crack_flow.csv", "fig13b_energy.csv",
+    # the unit in the time domain (docs/model.md §11)
+    "dynamics_bode.png", "dynamics_bode.svg", "dynamics_force_velocity.png", "dynamics_force_velocity.svg",
+    "dynamics_response.csv", "dynamics_force_velocity.csv", "dynamics.json",
 ]
 
 
@@ -35,6 +38,10 @@ def test_paper_writes_every_file(tmp_path):
             assert f"src='{name}'" in report
     assert "[damper]" in report and "assumed" in report
     assert "Validity: cavitation" in report and "No case cavitates" in report  # the paper's cases hold
+    # The oil-column finding, computed from the response (docs/model.md §11), in the report and on stdout.
+    dyn = json.loads((out / "dynamics.json").read_text())
+    assert dyn["shown"] is True and 0.1 < dyn["corner_Hz"] < 20
+    assert "the oil column" in report and "time domain: shown" in p.stdout
     print(f"paper run: {elapsed:.1f} s")
 
 
