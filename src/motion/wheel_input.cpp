@@ -135,6 +135,11 @@ double WheelInput::max_step_s() const {
   return 0.1 / max_frequency_Hz();
 }
 
+std::span<const double> WheelInput::breakpoints_s() const {
+  if (const auto* f = std::get_if<3>(&motion_)) return (*f)->table().t_s;
+  return {};
+}
+
 WheelInput make_wheel_input(const MotionParams& p) {
   switch (p.kind) {
     case MotionKind::paper: return WheelInput::paper(make_motion(p));

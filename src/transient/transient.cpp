@@ -260,9 +260,16 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   };
 
   if (!times.empty() && times.front() <= t0) emit(t0);
+  // The motion's breakpoints (a file's rows) are stop times: no step straddles
+  // a jump of the wheel's acceleration, so that the error control and the
+  // energies' quadrature see a smooth input on every step.
+  const std::span<const double> breaks = motion.breakpoints_s();
+  std::size_t next_break = 0;
   // Until the end (an event located at the stop time itself also ends the run).
   while (integ.time() < t_end) {
-    const StepEnd end = integ.step(t_end);
+    while (next_break < breaks.size() && breaks[next_break] <= integ.time()) ++next_break;
+    const double stop = next_break < breaks.size() ? std::min(breaks[next_break], t_end) : t_end;
+    const StepEnd end = integ.step(stop);
     const double t = integ.time();
     check_finite(t, integ.state());
     if (integ.steps() > kMaxSteps) {
@@ -273,8 +280,7 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
     UnitEvaluation e = drive.evaluate(t, ys);
     look(t, e);
     integrate_to(t, e.powers);
-    if (end == StepEnd::stop) break;
-    if (end != StepEnd::root) continue;
+    if (end != StepEnd::root) continue;  // a step, a breakpoint or the end
     const std::span<const int> found = integ.roots_found();
     integ.interpolate_rate(t, rates);
     const UnitRates along = drive.rates_of(rates);

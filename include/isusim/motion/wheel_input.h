@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <variant>
 
@@ -72,6 +73,9 @@ class WheelInput {
   double max_step_s() const;
   /// The largest frequency the motion contains (a file: 0).
   double max_frequency_Hz() const;
+  /// The times where the motion is not smooth: a file's rows (the spline's
+  /// second derivative jumps there); empty for the analytic kinds.
+  std::span<const double> breakpoints_s() const;
 
  private:
   using Motion = std::variant<WheelMotion, SineMotion, ChirpMotion, std::shared_ptr<const TabulatedMotion>>;
