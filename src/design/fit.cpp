@@ -4,11 +4,15 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <memory>
+#include <optional>
 
 #include "studies/least_squares.h"
 #include "isusim/core/error.h"
 #include "isusim/motion/motion.h"
+#include "isusim/motion/motion_file.h"
+#include "isusim/motion/wheel_input.h"
 #include "isusim/quasistatic/cycle.h"
+#include "isusim/transient/transient.h"
 
 namespace isusim::design {
 namespace {
@@ -22,9 +26,16 @@ class LoopModel {
  public:
   LoopModel(const Study& study, const config::Config& cfg, const LoopData& data, std::vector<std::pair<double, double>> ranges,
             int threads)
-      : study_(study), cfg_(cfg), data_(data), ranges_(std::move(ranges)), threads_(threads) {
+      : study_(study), cfg_(cfg), data_(data), ranges_(std::move(ranges)), threads_(threads),
+        transient_(study.fit.model == "transient") {
     for (const LoopTest& t : data.tests) {
-      motions_.push_back(sampled_motion(t.t_s, t.W_D_m, data.source + " test \"" + t.name + "\""));
+      const std::string name = data.source + " test \"" + t.name + "\"";
+      motions_.push_back(sampled_motion(t.t_s, t.W_D_m, name));
+      if (transient_) {
+        MotionTable table{name, t.t_s, t.W_D_m, std::vector<long>(t.lines.begin(), t.lines.end())};
+        if (table.line.size() != table.t_s.size()) table.line.assign(table.t_s.size(), 0);
+        tabulated_.push_back(WheelInput::tabulated(std::make_shared<const TabulatedMotion>(std::move(table))));
+      }
       offsets_.push_back(n_);
       n_ += t.t_s.size();
     }
@@ -39,14 +50,35 @@ class LoopModel {
     ++evaluations_;
     F.assign(n_, 0.0);
     UnitModel m;
+    std::optional<HydraulicModel> hm;
     try {
       m = make_unit(with_variables(cfg_, study_, std::vector<double>(theta, theta + parameters())).resolve());
+      if (transient_) hm = make_hydraulic_model(m);
     } catch (const InputError& e) {
       return e.what();
     }
     std::vector<std::string> errors(data_.tests.size());
     parallel_for(data_.tests.size(), threads_, [&](std::size_t k) {
       try {
+        if (transient_) {
+          // The time-domain unit from rest at the test's first position, sampled at its rows.
+          TransientOptions o;
+          o.sample_times_s = data_.tests[k].t_s;
+          const TransientResult r = run_transient(*hm, tabulated_[k], o);
+          if (r.summary.cavitation) {
+            errors[k] = fmt::format("test \"{}\": the oil cavitates at t = {:.6g} s (the main pressure is below "
+                                    "the vapour pressure): the model does not hold there",
+                                    data_.tests[k].name, r.summary.cavitation_time_s);
+            return;
+          }
+          if (r.samples.size() != data_.tests[k].t_s.size()) {
+            errors[k] = fmt::format("test \"{}\": {} samples of the time-domain unit for {} rows",
+                                    data_.tests[k].name, r.samples.size(), data_.tests[k].t_s.size());
+            return;
+          }
+          for (std::size_t i = 0; i < r.samples.size(); ++i) F[offsets_[k] + i] = r.samples[i].F_w_N;
+          return;
+        }
         const std::vector<CycleSample> s = run_sampled_motion(m, motions_[k], false);
         if (const CycleSample* c = first_cavitating_sample(m, s)) {
           errors[k] = fmt::format("test \"{}\": the oil cavitates at t = {:.6g} s (the main-cylinder pressure "
@@ -115,7 +147,9 @@ class LoopModel {
   const LoopData& data_;
   std::vector<std::pair<double, double>> ranges_;
   int threads_;
+  bool transient_;  ///< [fit] model = "transient": the time-domain unit along each test
   std::vector<SampledMotion> motions_;
+  std::vector<WheelInput> tabulated_;  ///< the tests' motions as spline inputs (transient)
   std::vector<std::size_t> offsets_;
   std::size_t n_ = 0;
   int evaluations_ = 0;
@@ -240,6 +274,13 @@ FitResult fit_study(const Study& study, const config::Config& cfg, const LoopDat
   }
   ceres::Solver::Options so = least_squares::solver_options();
   so.max_num_iterations = options.max_iterations;
+  if (study.fit.model == "transient") {
+    // The time-domain unit's forces carry the adaptive integration's error (of
+    // the order of its tolerance) as a function of the parameters that is not
+    // smooth below it: steps below 1e-9 of the parameters cannot improve the fit.
+    so.parameter_tolerance = std::max(so.parameter_tolerance, 1e-9);
+    so.function_tolerance = std::max(so.function_tolerance, 1e-13);
+  }
   Progress cb(progress, options.max_iterations);
   cb.set_points(n);
   so.callbacks.push_back(&cb);

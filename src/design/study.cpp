@@ -407,14 +407,9 @@ FitSettings read_fit(const Entry& e) {
   FitSettings f;
   f.where = e.where();
   if (const auto model = e.word("model")) f.model = *model;
-  if (f.model == "transient") {
-    throw InputError(fmt::format("{}: model = \"transient\": this build has no time-domain unit to evaluate along "
-                                 "the measured motions; available: \"cycle\" (the quasi-static unit)",
-                                 e.where()));
-  }
-  if (f.model != "cycle") {
+  if (f.model != "cycle" && f.model != "transient") {
     throw InputError(fmt::format("{}: model = \"{}\": must be \"cycle\" (the quasi-static unit along each measured "
-                                 "motion)",
+                                 "motion) or \"transient\" (the time-domain unit, docs/model.md §11)",
                                  e.where(), f.model));
   }
   if (const auto loss = e.word("loss")) f.loss = parse_loss(*loss, e.where() + " loss");

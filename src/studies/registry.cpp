@@ -23,6 +23,18 @@ json run_response_study(const config::Config& c) {
       .summary;
 }
 
+// One point of the response: the sine about SP at motion.frequency (so that
+// `at` picks the frequency an objective names), of motion.amplitude with
+// motion.kind = "sine" (where the key applies), else of isusim response's 10 mm.
+json run_response_at_study(const config::Config& c) {
+  const UnitParams p = c.resolve();
+  const double A = p.motion.kind == MotionKind::sine ? p.motion.amplitude_m : kDefaultResponseAmplitude_m;
+  const StudyResult r = response_study(p, {p.motion.frequency_Hz}, A, 1, "motion.amplitude");
+  json out = r.summary["points"][0];
+  for (const char* k : {"static_force_N", "static_stiffness_N_m", "oil_column_stiffness_N_m"}) out[k] = r.summary[k];
+  return out;
+}
+
 constexpr std::string_view kCycleMetrics =
     "energy_J power_W wheel_force_max_N wheel_force_min_N flow_max_m3_s flow_min_m3_s charge_pressure_Pa "
     "gas_pressure_max_Pa pressure_min_Pa vapour_pressure_Pa damper_pressure_max_Pa damper_pressure_min_Pa "
@@ -51,6 +63,10 @@ constexpr std::string_view kTransientMetrics =
     "main_pressure_min_Pa gas_pressure_max_Pa flow_max_m3_s flow_min_m3_s opening_max_m vapour_pressure_Pa "
     "window_start_s window_end_s frequency_Hz periodicity_residual charge_pressure_Pa bulk_modulus_Pa "
     "transition_pressure_Pa relative_tolerance";
+constexpr std::string_view kResponseAtMetrics =
+    "frequency_Hz amplitude_m stiffness_N_m loss_angle_deg energy_J equivalent_damping_N_s_m force_max_N force_min_N "
+    "peak_velocity_m_s damping_force_jounce_N damping_force_rebound_N energy_balance_residual_J periodicity_residual "
+    "static_force_N static_stiffness_N_m oil_column_stiffness_N_m";
 constexpr std::string_view kResponseMetrics =
     "static_force_N static_stiffness_N_m oil_column_stiffness_N_m amplitude_m loss_angle_max_deg "
     "loss_angle_max_frequency_Hz";
@@ -66,6 +82,11 @@ constexpr std::array kStudies{
     RegisteredStudy{"response",
                     "the frequency response to a 10 mm sine about SP, 0.1 to 20 Hz (isusim response's defaults)",
                     kResponseMetrics, &run_response_study},
+    RegisteredStudy{"response_at",
+                    "the steady response to a sine about SP at motion.frequency, of motion.amplitude with "
+                    "motion.kind = \"sine\", else 10 mm (one point of isusim response; at = { "
+                    "\"motion.frequency\" = \"5 Hz\" } picks it)",
+                    kResponseAtMetrics, &run_response_at_study},
 };
 
 std::vector<std::string_view> split_words(std::string_view text) {

@@ -167,7 +167,7 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   const double t0 = motion.start_s();
   const double t_end = motion.end_s(p.simulation.cycles);
   const std::optional<double> period = motion.period_s();
-  const std::vector<double> times = sample_times_s(p, motion);
+  const std::vector<double> times = options.sample_times_s.empty() ? sample_times_s(p, motion) : options.sample_times_s;
   // The window: the last period of a periodic motion (from its first sample), else the record.
   const double window_start =
       period ? times[times.size() - 1 - static_cast<std::size_t>(p.simulation.samples_per_cycle)] : t0;

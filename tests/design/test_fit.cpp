@@ -7,13 +7,18 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fmt/format.h>
+#include <memory>
 #include <string>
 
 #include "isusim/core/error.h"
 #include "isusim/design/fit.h"
 #include "isusim/design/loops.h"
 #include "isusim/motion/motion.h"
+#include "isusim/motion/motion_file.h"
+#include "isusim/motion/wheel_input.h"
 #include "isusim/quasistatic/cycle.h"
+#include "isusim/transient/transient.h"
 
 using namespace isusim;
 using namespace isusim::design;
@@ -164,6 +169,61 @@ TEST(Fit, ThreeSigmaIntervalsCoverTheTruthOverNoiseSeeds) {
     EXPECT_GE(covered[k], 95) << s.variables[k].key << ": covered in " << covered[k] << " of 100, largest |z| "
                               << worst_z[k];
   }
+}
+
+// The time-domain unit in fits ([fit] model = "transient"): loops at 3 and 6 Hz,
+// where the oil column carries much of the force, synthesised by the
+// time-domain unit itself along the same sampled motions (the spline of the
+// rows, from rest at the first one) at a bulk modulus of 0.8 GPa and an orifice
+// coefficient C1 of 0.7; fitted from 1.5 GPa and 0.55, both come back to 1e-6.
+TEST(Fit, TransientModelRecoversBulkModulusAndOrificeCoefficient) {
+  config::Config truth = config::Config::defaults();
+  truth.set("hydraulics.bulk_modulus=0.8 GPa");
+  truth.set("damper.C1=0.7");
+  truth.set("simulation.relative_tolerance=1e-10");
+  const UnitModel unit = make_unit(truth.resolve());
+  const HydraulicModel hm = make_hydraulic_model(unit);
+  LoopData data;
+  data.source = "synthetic transient loops";
+  for (const double f : {3.0, 6.0}) {
+    LoopTest t;
+    t.name = fmt::format("{} Hz", f);
+    constexpr int kRows = 2 * 100 + 1;  // two periods, 100 rows each
+    for (int i = 0; i < kRows; ++i) {
+      t.t_s.push_back(i / (100.0 * f));
+      t.W_D_m.push_back(0.015 * std::sin(2.0 * isusim::kPi * f * t.t_s.back()));
+      t.lines.push_back(i + 2);
+    }
+    MotionTable table{t.name, t.t_s, t.W_D_m, std::vector<long>(t.lines.begin(), t.lines.end())};
+    const WheelInput motion = WheelInput::tabulated(std::make_shared<const TabulatedMotion>(std::move(table)));
+    TransientOptions o;
+    o.sample_times_s = t.t_s;
+    for (const TransientSample& x : run_transient(hm, motion, o).samples) t.F_w_N.push_back(x.F_w_N);
+    ASSERT_EQ(t.F_w_N.size(), t.t_s.size());
+    data.tests.push_back(std::move(t));
+  }
+  const Study s = parse_study_toml(R"([fit]
+model = "transient"
+[[variable]]
+key = "hydraulics.bulk_modulus"
+start = "1.5 GPa"
+lower = "0.2 GPa"
+upper = "5 GPa"
+scale = "log"
+[[variable]]
+key = "damper.C1"
+start = 0.55
+)",
+                                   "transient-fit.toml");
+  FitOptions o;
+  o.threads = 2;
+  const FitResult r = fit_study(s, study_config(s, truth), data, o);
+  EXPECT_TRUE(r.converged);
+  ASSERT_EQ(r.values.size(), 2u);
+  EXPECT_NEAR(r.values[0] / 0.8e9, 1.0, 1e-6) << r.keys[0];
+  EXPECT_NEAR(r.values[1] / 0.7, 1.0, 1e-6) << r.keys[1];
+  std::printf("transient fit: %d evaluations, beta %.9g GPa, C1 %.9g\n", r.result.summary["model_evaluations"].get<int>(), r.values[0] * 1e-9, r.values[1]);
+  EXPECT_EQ(r.result.summary["model"], "transient");
 }
 
 TEST(Fit, RobustLossIgnoresAnOutlier) {

@@ -15,6 +15,7 @@
 
 #include "isusim/design/optimize.h"
 #include "isusim/studies/studies.h"
+#include "isusim/transient/transient.h"
 
 using namespace isusim;
 using namespace isusim::design;
@@ -267,4 +268,42 @@ goal = "maximize"
   // The anchors are the ends of the orifice range.
   EXPECT_NEAR(std::get<double>(t.at(0, t.column_index("damper.orifice_diameter_m"))), 4e-3, 1e-7);
   EXPECT_NEAR(std::get<double>(t.at(4, t.column_index("damper.orifice_diameter_m"))), 6e-3, 1e-7);
+}
+
+// The time-domain unit as a target (study "response_at", docs/design.md): the
+// bulk modulus at which the dynamic stiffness at 5 Hz is the one
+// run_response_point gives at 0.8 GPa is found from 1.5 GPa. The stiffness
+// rises monotonically with the bulk modulus (the oil column in series with
+// the damper and gas), so the target has one root.
+TEST(OptimizeStudy, BulkModulusForATargetStiffnessAtFiveHertz) {
+  config::Config truth = config::Config::defaults();
+  truth.set("hydraulics.bulk_modulus=0.8 GPa");
+  truth.set("simulation.relative_tolerance=1e-9");
+  const HydraulicModel hm = make_hydraulic_model(make_unit(truth.resolve()));
+  const double K = run_response_point(hm, 5.0, 0.01).stiffness_N_m;
+  const Study s = read(fmt::format(R"(
+[set]
+"simulation.relative_tolerance" = 1e-9
+[[variable]]
+key = "hydraulics.bulk_modulus"
+lower = "0.3 GPa"
+upper = "3 GPa"
+start = "1.5 GPa"
+scale = "log"
+[[objective]]
+study = "response_at"
+metric = "stiffness_N_m"
+at = {{ "motion.frequency" = "5 Hz" }}
+target = "{:.12g} N/m"
+[[metric]]
+study = "response_at"
+metric = "loss_angle_deg"
+at = {{ "motion.frequency" = "5 Hz" }}
+)",
+                                   K));
+  const OptimizeResult r = optimize_study(s, study_config(s, config::Config::defaults()), OptimizeOptions{});
+  const auto& j = r.result.summary;
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_NEAR(j["optimum"]["hydraulics.bulk_modulus"].get<double>() / 0.8e9, 1.0, 1e-4);
+  EXPECT_NEAR(j["objectives"][0]["value"].get<double>() / K, 1.0, 1e-6);
 }

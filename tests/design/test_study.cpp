@@ -88,7 +88,7 @@ TEST(StudyFile, BadEntriesAreNamed) {
   expect_error(replace(kGood, "target = \"12 kJ\"", "target = \"12 kJ\"\nweight = -1"), {"weight = -1: must be > 0"});
   expect_error(std::string(kGood) + "[[constraint]]\nstudy = \"cycle\"\nmetric = \"wheel_force_max_N\"\nop = \"<\"\nlimit = \"60 kN\"\n",
                {"[[constraint]] 1 (cycle.wheel_force_max_N)", "op = \"<\""});
-  expect_error(std::string(kGood) + "[fit]\nmodel = \"transient\"\n", {"[fit]", "model = \"transient\"", "\"cycle\""});
+  expect_error(std::string(kGood) + "[fit]\nmodel = \"quasistatic\"\n", {"[fit]", "model = \"quasistatic\"", "\"cycle\"", "\"transient\""});
   expect_error(std::string(kGood) + "[fit]\nloss = \"huber\"\n", {"needs loss_scale"});
   expect_error(std::string(kGood) + "[extra]\nx = 1\n", {"unknown entry \"extra\""});
   expect_error("[[variable]\nkey = 1", {"s.toml:1", "TOML syntax error"});

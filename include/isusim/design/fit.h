@@ -4,7 +4,9 @@
 //
 // Model ([fit] model = "cycle"): the quasi-static unit along each test's
 // measured motion (run_sampled_motion; the velocity from the PCHIP
-// interpolant of W_D(t)), the valve closed before each test's first sample.
+// interpolant of W_D(t)), the valve closed before each test's first sample;
+// [fit] model = "transient": the time-domain unit (run_transient) along the
+// same spline from rest at the first sample, sampled at the rows.
 // Residuals: measured minus model wheel force at every sample of every test,
 // in N, each its own residual block so that a robust loss ([fit] loss) acts
 // per sample. Derivatives: central differences through the whole model

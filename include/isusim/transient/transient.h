@@ -84,6 +84,9 @@ struct TransientSummary {
 struct TransientOptions {
   bool keep_samples = true;
   bool window_samples_only = false;  ///< keep only the samples of the window (the last period)
+  /// The instants to sample (increasing, within the run); empty: sample_times_s().
+  /// A fit samples a measured loop at its own rows.
+  std::vector<double> sample_times_s;
 };
 
 struct TransientResult {
