@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -61,6 +62,8 @@ TEST(Transient, QuasiStaticLimit) {
       const TransientResult tr = run(limit.resolve());
       const double period = 1.0 / unit.motion.frequency_Hz;
       EXPECT_NEAR(tr.summary.energy_J / qs.summary.energy_J, 1.0, 2e-3) << d1 << " " << f;
+      std::printf("limit %s %s: energy %.6g J against the cycle's %.6g J (%+.2e)\n", d1, f, tr.summary.energy_J,
+                  qs.summary.energy_J, tr.summary.energy_J / qs.summary.energy_J - 1.0);
       std::vector<TransientEvent> events;
       for (const TransientEvent& e : tr.events) {
         if (e.time_s >= tr.summary.window_start_s && quasi_static_type(e.type)) events.push_back(e);
@@ -132,6 +135,8 @@ TEST(Transient, LinearCaseMatchesTheClosedForm) {
   const StudyResult r = response_study(p, frequencies, 1e-4, 2);
   const auto& points = r.summary["points"];
   ASSERT_EQ(points.size(), frequencies.size());
+  double worst_magnitude = 0;
+  double worst_loss = 0;
   for (const auto& pt : points) {
     const double f = pt["frequency_Hz"].get<double>();
     const std::complex<double> K = closed_form(f);
@@ -139,7 +144,14 @@ TEST(Transient, LinearCaseMatchesTheClosedForm) {
     EXPECT_NEAR(pt["stiffness_N_m"].get<double>() / std::abs(K), 1.0, 5e-3) << f;
     EXPECT_NEAR(pt["loss_angle_deg"].get<double>() / loss, 1.0, 5e-3) << f << " Hz: closed form " << loss;
     EXPECT_FALSE(pt["cracked"].get<bool>());
+    worst_magnitude = std::max(worst_magnitude, std::fabs(pt["stiffness_N_m"].get<double>() / std::abs(K) - 1.0));
+    worst_loss = std::max(worst_loss, std::fabs(pt["loss_angle_deg"].get<double>() / loss - 1.0));
   }
+  std::printf("linear case, 0.1 to 20 Hz: largest relative error of |K| %.2e, of the loss angle %.2e\n",
+              worst_magnitude, worst_loss);
+  // What it achieves (the acceptance above is 0.5 %): the integration's and the linearisation's error.
+  EXPECT_LT(worst_magnitude, 1e-4);
+  EXPECT_LT(worst_loss, 1e-4);
 }
 
 // The energy balance closes: below 1e-5 of the input work at a tolerance of
