@@ -48,6 +48,7 @@ endif()
 add_library(isusim_objects OBJECT
   src/core/units.cpp
   src/core/number.cpp
+  src/core/version.cpp
   src/config/config.cpp
   src/unit/disc_spring.cpp
   src/unit/damper.cpp
@@ -64,6 +65,7 @@ add_library(isusim_objects OBJECT
   src/studies/gas.cpp
   src/io/table.cpp
   src/io/atomic_file.cpp
+  src/io/run_folder.cpp
 )
 include(GNUInstallDirs)
 # Usage requirements of the library, for the objects and for both libraries made of them.
@@ -76,6 +78,7 @@ function(isusim_core_usage target)
     PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus> Ceres::ceres $<BUILD_INTERFACE:isusim_warnings>)
 endfunction()
 isusim_core_usage(isusim_objects)
+target_compile_definitions(isusim_objects PRIVATE ISUSIM_VERSION="${PROJECT_VERSION}")
 # Exported functions stay inlinable inside the shared library.
 target_compile_options(isusim_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 add_library(isusim_core STATIC $<TARGET_OBJECTS:isusim_objects>)

@@ -21,19 +21,14 @@
 #include "isusim/config/config.h"
 #include "isusim/core/units.h"
 #include "isusim/io/atomic_file.h"
+#include "isusim/io/run_folder.h"
 #include "isusim/studies/studies.h"
 
 namespace isusim::cli {
 
-/// Exit statuses of the command line (README, --help).
-enum ExitStatus : int {
-  exit_ok = 0,
-  exit_failure = 1,         ///< numerical or internal failure
-  exit_bad_input = 2,       ///< bad input: the message names the key, value with unit, what is allowed
-  exit_output_failed = 3,   ///< an output file could not be written (earlier files left as they were)
-  exit_failed_cases = 4,    ///< completed, but some cases of a study failed (their rows say why)
-  exit_signal_base = 128,   ///< + N: interrupted by signal N
-};
+/// Exit statuses of the command line (README, --help): io/run_folder.h.
+using io::ExitStatus;
+using enum io::ExitStatus;
 
 struct CommonOptions {
   std::vector<std::string> config_files;

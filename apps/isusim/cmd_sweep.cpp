@@ -71,11 +71,7 @@ void add_sweep_command(CLI::App& app) {
           base, axes, *threads,
           [&](const std::vector<Cell>& row) {
             if (const int sig = interrupt_signal()) throw SweepInterrupted{sig};
-            std::string line;
-            for (std::size_t c = 0; c < row.size(); ++c) {
-              line += (c ? "," : "") + csv_cell(row[c], fmt::format("sweep.csv column {}", columns[c]));
-            }
-            csv.write(line + "\n");
+            csv.write(sweep_csv_line(row, columns) + "\n");
             if (std::get<std::string>(row[status_col]) == "ok") {
               ++ok;
             } else {

@@ -1,8 +1,10 @@
 // Python bindings of the configuration: the layered Config, the key table,
 // the cross-checks and quantity parsing (include/isusim/config/).
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 #include "convert.h"
@@ -80,7 +82,22 @@ void bind_config(py::module_& m) {
              return py::make_tuple(v->text, v->quoted, v->origin);
            }, py::arg("key"))
       .def("validate", [](const Config& c) { (void)c.resolve(); })
-      .def("to_toml", &Config::to_toml);
+      .def("to_toml", &Config::to_toml)
+      // The values as given, (key, text, quoted, origin) each: what a worker of a
+      // distributed study receives to rebuild exactly this configuration.
+      .def("values",
+           [](const Config& c) {
+             py::list out;
+             for (const auto& [key, raw] : c.values()) out.append(py::make_tuple(key, raw.text, raw.quoted, raw.origin));
+             return out;
+           })
+      .def_static("from_values",
+                  [](const std::vector<std::tuple<std::string, std::string, bool, std::string>>& values) {
+                    std::map<std::string, isusim::config::RawValue> m;
+                    for (const auto& [key, text, quoted, origin] : values) m[key] = {text, quoted, origin};
+                    return Config::from_values(std::move(m));
+                  },
+                  py::arg("values"));
 
   m.def("key_table", []() {
     py::list l;

@@ -767,6 +767,22 @@ void Config::set(std::string_view assignment) {
   set_value(key, value, "--set");
 }
 
+Config Config::from_values(std::map<std::string, RawValue> values) {
+  for (const auto& [key, raw] : values) {
+    const KeySpec& s = spec_or_throw(key, raw.origin);
+    if (s.dim == Dimension::choice && !raw.quoted) {
+      throw InputError(fmt::format("{}: {} must be a string, one of {}", raw.origin, key, s.choices));
+    }
+    if (!s.exclusive_with.empty() && values.count(std::string(s.exclusive_with)) != 0) {
+      throw InputError(fmt::format("{}: {} and {} are given together; give exactly one of them", raw.origin, key,
+                                   s.exclusive_with));
+    }
+  }
+  Config c = empty();
+  c.values_ = std::move(values);
+  return c;
+}
+
 void Config::unset(std::string_view key) { values_.erase(std::string(key)); }
 
 std::string Config::choice(std::string_view key) const { return Reader(values_).choice(key); }

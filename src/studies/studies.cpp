@@ -424,8 +424,6 @@ void check_sweep_axes(const config::Config& base, const std::vector<SweepAxis>& 
   }
 }
 
-namespace {
-
 std::vector<Cell> sweep_case(const config::Config& base, const std::vector<SweepAxis>& axes, std::size_t index) {
   std::vector<Cell> row{static_cast<double>(index)};
   config::Config c = base;
@@ -465,7 +463,39 @@ std::vector<Cell> sweep_case(const config::Config& base, const std::vector<Sweep
   return row;
 }
 
-}  // namespace
+std::string sweep_csv_line(const std::vector<Cell>& row, const std::vector<std::string>& columns) {
+  std::string line;
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    if (c > 0) line += ',';
+    line += csv_cell(row[c], fmt::format("sweep.csv column {}", c < columns.size() ? columns[c] : std::to_string(c)));
+  }
+  return line;
+}
+
+SweepChunk sweep_chunk(const config::Config& base, const std::vector<SweepAxis>& axes, std::size_t first,
+                       std::size_t count, std::size_t max_failures) {
+  const std::size_t total = sweep_case_count(axes);
+  if (!(first <= total && count <= total - first)) {
+    throw InputError(fmt::format("sweep chunk: cases {} to {} are not within the {} cases of the sweep", first,
+                                 first + count, total));
+  }
+  const std::vector<std::string> columns = sweep_columns(axes);
+  const std::size_t status_col = 1 + axes.size();
+  const std::size_t error_col = columns.size() - 1;
+  SweepChunk chunk;
+  for (std::size_t index = first; index < first + count; ++index) {
+    const std::vector<Cell> row = sweep_case(base, axes, index);
+    chunk.csv += sweep_csv_line(row, columns);
+    chunk.csv += '\n';
+    if (std::get<std::string>(row[status_col]) == "ok") {
+      ++chunk.ok;
+    } else {
+      ++chunk.failed;
+      if (chunk.failures.size() < max_failures) chunk.failures.push_back({index, std::get<std::string>(row[error_col])});
+    }
+  }
+  return chunk;
+}
 
 void run_sweep(const config::Config& base, const std::vector<SweepAxis>& axes, int threads,
                const std::function<void(const std::vector<Cell>&)>& sink,

@@ -205,6 +205,41 @@ TEST(Config, PrintedTomlReadsBackToTheSameParameters) {
   EXPECT_EQ(a.motion.frequency_Hz, b.motion.frequency_Hz);
 }
 
+// What a worker of a distributed study rebuilds from the values as given: the
+// same TOML, the same parameters and, through the origins, the same messages.
+TEST(Config, FromValuesIsAnExactCopy) {
+  const auto message = [](const Config& c) {
+    try {
+      c.resolve();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  Config c = Config::defaults();
+  c.merge_toml("[damper]\norifice_diameter = \"40 mm\"\n[gas]\nprocess = \"isothermal\"\n", "unit.toml");
+  c.set("gas.charge_pressure=14.5 MPa");
+  const Config copy = Config::from_values(c.values());
+  const std::string first = message(copy);
+  EXPECT_NE(first.find("unit.toml:"), std::string::npos) << first;
+  EXPECT_EQ(first, message(c));
+  c.set("damper.orifice_diameter=4 mm");  // the applies-when message, which quotes the file's position
+  Config copy2 = Config::from_values(c.values());
+  EXPECT_NE(message(copy2).find("gas.process = \"isothermal\" (from unit.toml:4:"), std::string::npos)
+      << message(copy2);
+  EXPECT_EQ(message(copy2), message(c));
+  copy2.unset("gas.process");
+  c.unset("gas.process");
+  EXPECT_EQ(copy2.to_toml(), c.to_toml());
+  EXPECT_EQ(copy2.resolve().gas.charge_pressure_Pa, c.resolve().gas.charge_pressure_Pa);
+
+  EXPECT_THROW((void)Config::from_values({{"damper.nonsense", {"1", false, "x"}}}), InputError);
+  EXPECT_THROW((void)Config::from_values({{"gas.model", {"1", false, "x"}}}), InputError);
+  EXPECT_THROW((void)Config::from_values({{"gas.static_load", {"1000", false, "x"}},
+                                          {"gas.charge_pressure", {"1e7", false, "x"}}}),
+               InputError);
+}
+
 TEST(Config, UnknownKeysAndSectionsAreErrorsWithPosition) {
   Config c = Config::defaults();
   try {

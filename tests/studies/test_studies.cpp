@@ -136,3 +136,46 @@ TEST(SweepAxes, RowsRecordTheValuesUsed) {
     EXPECT_EQ(std::get<std::string>(t.at(r, t.column_index("cavitation"))), "false");
   }
 }
+
+// A chunk of a sweep (what a worker of the distributed sweep computes) is the
+// same lines of sweep.csv as the whole sweep's table, however the cases are
+// split: the identity behind a distributed sweep.csv equal to the local one,
+// failed cases (rows with their reason, quoted where the reason has a comma)
+// included.
+TEST(SweepChunks, LinesEqualTheWholeSweepHoweverSplit) {
+  const std::vector<SweepAxis> axes{parse_sweep_axis("spring.inner_diameter=31 mm,70 mm,40 mm"),
+                                    parse_sweep_axis("motion.frequency=0.5 Hz:1 Hz:3")};
+  const Table whole = sweep_table(Config::defaults(), axes, 2);
+  ASSERT_EQ(whole.rows(), 9U);
+  std::string expected;
+  for (std::size_t r = 0; r < whole.rows(); ++r) expected += whole.csv_row(r) + "\n";
+  for (const std::size_t size : {1U, 2U, 4U, 9U}) {
+    std::string joined;
+    std::size_t ok = 0;
+    std::size_t failed = 0;
+    std::vector<std::size_t> failed_cases;
+    for (std::size_t first = 0; first < whole.rows(); first += size) {
+      const SweepChunk c = sweep_chunk(Config::defaults(), axes, first, std::min(size, whole.rows() - first));
+      joined += c.csv;
+      ok += c.ok;
+      failed += c.failed;
+      for (const auto& f : c.failures) failed_cases.push_back(f.index);
+    }
+    EXPECT_EQ(joined, expected) << "chunks of " << size;
+    EXPECT_EQ(ok, 6U);
+    EXPECT_EQ(failed, 3U);
+    EXPECT_EQ(failed_cases, (std::vector<std::size_t>{3, 4, 5}));  // inner diameter 70 mm: the middle axis value
+  }
+  const SweepChunk one = sweep_chunk(Config::defaults(), axes, 3, 1);
+  ASSERT_EQ(one.failures.size(), 1U);
+  EXPECT_NE(one.failures[0].reason.find("spring.inner_diameter = 70 mm"), std::string::npos) << one.failures[0].reason;
+  // The same row of a single case, through the function the command line writes with.
+  EXPECT_EQ(sweep_csv_line(sweep_case(Config::defaults(), axes, 3), sweep_columns(axes)) + "\n", one.csv);
+}
+
+TEST(SweepChunks, ARangeOutsideTheProductIsRefused) {
+  const std::vector<SweepAxis> axes{parse_sweep_axis("motion.frequency=0.5 Hz,1 Hz")};
+  EXPECT_EQ(sweep_chunk(Config::defaults(), axes, 2, 0).csv, "");
+  EXPECT_THROW((void)sweep_chunk(Config::defaults(), axes, 1, 2), InputError);
+  EXPECT_THROW((void)sweep_chunk(Config::defaults(), axes, 3, 0), InputError);
+}

@@ -130,6 +130,13 @@ class Config {
   /// @throws InputError naming the key(s), value(s) with units and what is allowed.
   UnitParams resolve() const;
 
+  /// Every value as given, with its origin: with from_values(), an exact copy in
+  /// another process (the same resolution and the same messages).
+  const std::map<std::string, RawValue>& values() const { return values_; }
+  /// A configuration of exactly these values.
+  /// @throws InputError naming an unknown key or a choice key given as a bare number.
+  static Config from_values(std::map<std::string, RawValue> values);
+
   /// The configuration as TOML that reads back to the same resolution;
   /// derived and solved values are shown as comments.
   std::string to_toml() const;

@@ -65,6 +65,35 @@ void check_sweep_axes(const config::Config& base, const std::vector<SweepAxis>& 
 /// Column names of the sweep table for these axes.
 std::vector<std::string> sweep_columns(const std::vector<SweepAxis>& axes);
 
+/// The row of case `index` of the product (the last axis varies fastest): the
+/// case number, the axes' values in SI (choice words as text), then the status
+/// and results, or status "error" and the message (the result cells empty).
+std::vector<Cell> sweep_case(const config::Config& base, const std::vector<SweepAxis>& axes, std::size_t index);
+
+/// A sweep row as one line of sweep.csv (no newline): what `isusim sweep`
+/// writes and what the distributed sweep's workers return.
+/// @throws NumericalError naming the column if a number is not finite.
+std::string sweep_csv_line(const std::vector<Cell>& row, const std::vector<std::string>& columns);
+
+/// The cases [first, first + count) of a sweep as the lines of sweep.csv.
+struct SweepChunk {
+  std::string csv;  ///< one line per case, each ending in "\n", in case order
+  std::size_t ok = 0;
+  std::size_t failed = 0;
+  struct Failure {
+    std::size_t index;
+    std::string reason;
+  };
+  std::vector<Failure> failures;  ///< the first `max_failures` failed cases of the chunk
+};
+
+/// Computes one chunk of a sweep on the calling thread; the axes must have
+/// passed check_sweep_axes. A chunk's lines are those of the same cases of the
+/// whole sweep, however the cases are split.
+/// @throws InputError if the range is not within the product.
+SweepChunk sweep_chunk(const config::Config& base, const std::vector<SweepAxis>& axes, std::size_t first,
+                       std::size_t count, std::size_t max_failures = 5);
+
 /// Runs the Cartesian product of the axes over `base` on `threads` threads.
 /// Rows are delivered to `sink` in case order (whatever the thread count);
 /// memory does not grow with the number of cases. A case that fails is a row
