@@ -62,6 +62,13 @@ if(ISUSIM_BUILD_TESTS)
                    ${CMAKE_SOURCE_DIR}/tests/python/test_plot.py)
   set_tests_properties(python_bindings python_paper_smoke python_cli_files PROPERTIES
                        ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python" TIMEOUT 300)
+  # The distributed sweep on real Dask clusters (LocalCluster processes, a bare
+  # `dask worker`), against the command line: about 45 s on 2 loaded cores.
+  add_test(NAME python_distributed
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_distributed.py)
+  set_tests_properties(python_distributed PROPERTIES
+                       ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python;distributed" TIMEOUT 600)
   # The examples of README.md and python/README.md, run as written (tests/docs/test_readme.py).
   add_test(NAME docs_examples
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/docs/test_readme.py)

@@ -26,7 +26,7 @@ from typing import Iterable, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from . import _isusim
-from ._isusim import InputError, NumericalError
+from ._isusim import InputError, NumericalError, OutputError
 
 __all__ = [
     "Config",
@@ -34,6 +34,7 @@ __all__ = [
     "Result",
     "InputError",
     "NumericalError",
+    "OutputError",
     "key_table",
     "cross_checks",
     "builtin_toml",

@@ -1,6 +1,8 @@
 """Command line of the Python package: ``python3 -m isusim paper --out DIR`` (the
-paper's studies) and ``python3 -m isusim plot DIR`` (the figures of a run of
-``isusim``; what ``isusim ... --plot`` runs)."""
+paper's studies), ``python3 -m isusim plot DIR`` (the figures of a run of
+``isusim``; what ``isusim ... --plot`` runs) and ``python3 -m isusim sweep ...
+--scheduler tcp://HOST:8786|local:N`` (``isusim sweep`` on a Dask cluster,
+docs/distributed.md)."""
 
 from __future__ import annotations
 
@@ -20,9 +22,15 @@ def main(argv=None) -> int:
     p.add_argument("--threads", type=int, default=None, help="threads of the sweep (default: all cores)")
     pl = sub.add_parser("plot", help="draw the figures of the isusim run in DIR (read from DIR/manifest.json) as PNG")
     pl.add_argument("dir", metavar="DIR", help="output folder of a run of isusim (its -o)")
+    from isusim import distributed
+
+    distributed.add_sweep_parser(sub)
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     if args.command == "plot":
         return _plot(args.dir)
+    if args.command == "sweep":
+        return distributed.run_sweep_command(args, argv)
 
     from isusim import paper
 

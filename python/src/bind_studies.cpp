@@ -20,6 +20,12 @@ using isusim::config::Config;
 namespace {
 constexpr const char* kVary = "sweep(vary=...)";
 
+// A sweep checked once and computed by chunks.
+struct SweepSpec {
+  Config base;
+  std::vector<isusim::SweepAxis> axes;
+};
+
 std::vector<isusim::SweepAxis> parse_axes(const std::vector<std::string>& options, const std::string& origin) {
   std::vector<isusim::SweepAxis> axes;
   for (const auto& o : options) axes.push_back(isusim::parse_sweep_axis(o, origin));
@@ -117,47 +123,51 @@ void bind_studies(py::module_& m) {
         py::arg("config"), py::arg("vary"), py::arg("threads") = py::none(),
         "`vary`: one \"KEY=FROM:TO:COUNT\" or \"KEY=V1,V2,...\" per axis (the last varies fastest).");
 
-  // The distributed sweep (isusim.distributed): the plan in the client, the
-  // chunks in the workers, each chunk's rows as the lines of sweep.csv.
-  m.def("sweep_plan", [](const Config& c, const std::vector<std::string>& options, const std::string& origin) {
-          const std::vector<isusim::SweepAxis> axes = parse_axes(options, origin);
-          const Config base = c;
-          base.resolve();  // the base itself must be valid
-          isusim::check_sweep_axes(base, axes);
-          const std::size_t total = isusim::sweep_case_count(axes);
-          if (total > 10000000) {
-            throw InputError(fmt::format("{}: {} cases is more than the 10000000 allowed", origin, total));
-          }
-          py::list values;
-          for (const auto& a : axes) values.append(py::make_tuple(a.key, a.values));
-          const std::vector<std::string> columns = isusim::sweep_columns(axes);
-          std::string header;
-          for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
-          py::dict plan;
-          plan["cases"] = total;
-          plan["header"] = header;
-          plan["axes"] = values;
-          return plan;
-        },
-        py::arg("config"), py::arg("vary"), py::arg("origin"),
-        "Checks a sweep as `isusim sweep` does before any work: {cases, header (the first line of sweep.csv), "
-        "axes: [(key, [values as text])]}.");
-
-  m.def("sweep_chunk", [](const Config& c, const std::vector<std::string>& options, const std::string& origin,
-                          std::size_t first, std::size_t count) {
-          const std::vector<isusim::SweepAxis> axes = parse_axes(options, origin);
-          isusim::SweepChunk chunk;
-          {
-            py::gil_scoped_release release;
-            chunk = isusim::sweep_chunk(c, axes, first, count);
-          }
-          py::list failures;
-          for (const auto& f : chunk.failures) failures.append(py::make_tuple(f.index, f.reason));
-          return py::make_tuple(py::bytes(chunk.csv), chunk.ok, chunk.failed, failures);
-        },
-        py::arg("config"), py::arg("vary"), py::arg("origin"), py::arg("first"), py::arg("count"),
-        "The cases [first, first + count) of a sweep (checked by sweep_plan) as the lines of sweep.csv: "
-        "(bytes, ok, failed, [(case, reason) of the first failures]).");
+  // The distributed sweep (isusim.distributed): a study checked once, as
+  // `isusim sweep` checks it, then computed chunk by chunk (in the workers),
+  // each chunk's rows as the lines of sweep.csv.
+  py::class_<SweepSpec>(m, "_SweepSpec")
+      .def(py::init([](const Config& c, const std::vector<std::string>& options, const std::string& origin) {
+             SweepSpec s{c, parse_axes(options, origin)};
+             s.base.resolve();  // the base itself must be valid
+             isusim::check_sweep_axes(s.base, s.axes);
+             const std::size_t total = isusim::sweep_case_count(s.axes);
+             if (total > 10000000) {
+               throw InputError(fmt::format("{}: {} cases is more than the 10000000 allowed", origin, total));
+             }
+             return s;
+           }),
+           py::arg("config"), py::arg("vary"), py::arg("origin"))
+      .def_property_readonly("cases", [](const SweepSpec& s) { return isusim::sweep_case_count(s.axes); })
+      .def_property_readonly("header",
+                             [](const SweepSpec& s) {
+                               const std::vector<std::string> columns = isusim::sweep_columns(s.axes);
+                               std::string header;
+                               for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+                               return header;
+                             },
+                             "The first line of sweep.csv (no newline).")
+      .def_property_readonly("axes",
+                             [](const SweepSpec& s) {
+                               py::list out;
+                               for (const auto& a : s.axes) out.append(py::make_tuple(a.key, a.values));
+                               return out;
+                             },
+                             "[(key, [values as text])], the last varying fastest.")
+      .def("chunk",
+           [](const SweepSpec& s, std::size_t first, std::size_t count) {
+             isusim::SweepChunk chunk;
+             {
+               py::gil_scoped_release release;
+               chunk = isusim::sweep_chunk(s.base, s.axes, first, count);
+             }
+             py::list failures;
+             for (const auto& f : chunk.failures) failures.append(py::make_tuple(f.index, f.reason));
+             return py::make_tuple(py::bytes(chunk.csv), chunk.ok, chunk.failed, failures);
+           },
+           py::arg("first"), py::arg("count"),
+           "The cases [first, first + count) as the lines of sweep.csv: "
+           "(bytes, ok, failed, [(case, reason) of the first failures]).");
 
   m.def("gas", [](const Config& c, std::optional<Quantity> pressure, std::optional<Quantity> temperature,
                   std::optional<Quantity> compress, const std::string& process) {

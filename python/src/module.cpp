@@ -21,7 +21,10 @@ PYBIND11_MODULE(_isusim, m) {
 
   auto input_error = py::register_exception<isusim::InputError>(m, "InputError", PyExc_ValueError);
   auto numerical_error = py::register_exception<isusim::NumericalError>(m, "NumericalError", PyExc_RuntimeError);
+  auto output_error = py::register_exception<isusim::OutputError>(m, "OutputError", PyExc_OSError);
   input_error.attr("__module__") = "isusim";
+  output_error.attr("__module__") = "isusim";
+  output_error.attr("__doc__") = "An output file could not be written; the earlier file of that name is left as it was.";
   numerical_error.attr("__module__") = "isusim";
   input_error.attr("__doc__") = "Bad input: names the parameter, its value with unit, and what is allowed.";
   numerical_error.attr("__doc__") = "A computation failed although the input was accepted.";

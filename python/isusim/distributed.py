@@ -1,0 +1,825 @@
+"""isusim.distributed: the studies of isusim on a Dask cluster.
+
+    import isusim, isusim.distributed as dist
+    with dist.cluster("local:4") as client:            # or "tcp://scheduler:8786"
+        run = dist.sweep(isusim.Config(), {"damper.orifice_diameter": "3 mm:6 mm:2000"},
+                         client=client, out="out")
+    run.summary                                         # what out/sweep.json holds
+
+The cases of a study are split into chunks of consecutive cases; each chunk
+runs in a worker through the compiled core (the isusim package on the worker),
+which returns the chunk's rows as the lines of sweep.csv, formatted by the same
+function as `isusim sweep` writes with. The workers receive only text: the
+configuration's values as given (with where each came from, which the messages
+of failed cases quote), the --vary strings and the range of cases. The client
+writes the chunks in case order as they arrive into the same files as the
+local command (sweep.csv, sweep.json, manifest.json), keeping at most a window
+of chunks in flight or waiting for their turn, so that memory does not grow
+with the number of cases.
+
+A worker that dies has its chunks rerun elsewhere (the tasks are pure
+functions of their arguments); a study stopped by a signal keeps the rows
+written so far and is continued with resume=True (`--resume`). See
+docs/distributed.md.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import functools
+import hashlib
+import io
+import json
+import math
+import os
+import queue
+import signal
+import sys
+import threading
+import time
+import tomllib
+import warnings
+from dataclasses import dataclass, field
+from typing import Callable, Iterator, Mapping, Optional, Sequence, Union
+
+from . import _isusim
+from ._isusim import InputError, NumericalError, OutputError
+
+__all__ = ["ClusterError", "Interrupted", "StudyRun", "cluster", "sweep", "DEFAULT_CHUNK_SIZE"]
+
+#: Cases per chunk unless chunk_size is given (docs/distributed.md, "Chunk size").
+DEFAULT_CHUNK_SIZE = 500
+#: Seconds to reach a scheduler, and to wait for a worker's answer to the preflight.
+CONNECT_TIMEOUT_S = 10.0
+PREFLIGHT_TIMEOUT_S = 60.0
+#: Chunks in flight or waiting for their turn, per worker thread.
+WINDOW_PER_THREAD = 2
+
+_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+class ClusterError(Exception):
+    """The cluster cannot run the study: the scheduler cannot be reached, it has
+    no workers, or a worker lacks the isusim package or has another version.
+    The message names the address or the worker and what is missing."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """A study stopped by a signal (SIGINT, SIGTERM, SIGHUP) after the rows so far
+    were written and the manifest says so; `signal` is its number."""
+
+    def __init__(self, signum: int, message: str = ""):
+        super().__init__(message or _isusim.signal_name(signum))
+        self.signal = signum
+
+
+@dataclass(frozen=True)
+class StudyRun:
+    """A distributed study that ended: `summary` is what OUT/<command>.json holds,
+    `exit_status` that of the command line (0, or 4 when some cases failed), and
+    `files` the paths written."""
+
+    summary: dict
+    exit_status: int
+    files: list = field(default_factory=list)
+    failures: list = field(default_factory=list)  #: (case, reason) of the first failed cases
+
+
+# ---------------------------------------------------------------------------
+# The cluster
+
+
+@contextlib.contextmanager
+def cluster(scheduler: str, timeout: float = CONNECT_TIMEOUT_S, option: str = "scheduler") -> Iterator:
+    """A distributed.Client of `scheduler` for the duration of the block.
+
+    "tcp://HOST:8786" (or tls://, ws://) connects to a running scheduler (raises
+    ClusterError naming the address if it cannot within `timeout` seconds);
+    "local:N" starts a LocalCluster of N single-threaded worker processes on
+    this machine and stops it afterwards.
+    """
+    from distributed import Client
+
+    address = str(scheduler).strip()
+    if address.startswith("local:"):
+        n_text = address[len("local:"):]
+        if not (n_text.isdigit() and 1 <= int(n_text) <= 1024):
+            raise InputError(f"{option} {address}: local:N needs a number of worker processes N from 1 to 1024")
+        local = _start_local_cluster(int(n_text))
+        client = None
+        try:
+            client = Client(local, set_as_default=False)
+            client._isusim_local = local  # the processes to end if the study must stop at once
+            client.register_worker_plugin(_IgnoreInterrupt(), name=_IgnoreInterrupt.name)
+            yield client
+        finally:
+            if client is not None:
+                client.close()
+            local.close()
+        return
+    if "://" not in address:
+        raise InputError(f"{option} {address}: expected tcp://HOST:PORT (a running `dask scheduler`, port 8786 by "
+                         "default) or local:N")
+    try:
+        client = Client(address, timeout=timeout, set_as_default=False)
+    except (OSError, TimeoutError) as e:
+        raise ClusterError(f"{option} {address}: cannot reach the scheduler within {timeout:g} s ({e}); is "
+                           f"`dask scheduler` running there, and is its port open to this machine? "
+                           "(docs/distributed.md)") from None
+    except ValueError as e:  # an address distributed cannot parse
+        raise InputError(f"{option} {address}: not a scheduler address ({e}); expected tcp://HOST:PORT or local:N") \
+            from None
+    try:
+        yield client
+    finally:
+        client.close()
+
+
+def _start_local_cluster(n: int):
+    import logging
+
+    from distributed import LocalCluster
+
+    # Quiet: a worker ended on purpose (or by the user) is not an error of the
+    # study, which reruns its chunks; the study's own messages say what matters.
+    # No dashboard (and no warning when another cluster holds its port).
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Port .* is already in use")
+        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                            silence_logs=logging.CRITICAL)
+
+
+class _IgnoreInterrupt:
+    """Worker plugin of local:N: the worker processes ignore SIGINT, so that Ctrl-C
+    in the terminal (sent to the whole process group) stops the study in the
+    client, at a row boundary, rather than killing the workers under it."""
+
+    name = "isusim-ignore-sigint"
+
+    def setup(self, worker):
+        import signal as _signal
+        import threading as _threading
+
+        if _threading.current_thread() is _threading.main_thread():
+            _signal.signal(_signal.SIGINT, _signal.SIG_IGN)
+
+
+def _workers(client) -> dict:
+    return dict(client.scheduler_info().get("workers", {}))
+
+
+def _worker_name(address: str, info: Mapping) -> str:
+    name = info.get("name")
+    extra = [] if name in (None, "", address) else [f"name {name}"]
+    if info.get("host"):
+        extra.append(f"host {info['host']}")
+    return f"worker {address}" + (f" ({', '.join(extra)})" if extra else "")
+
+
+def _make_preflight():
+    # Defined inside a function so that the task is sent by value: it runs on a
+    # worker that cannot import isusim, and says so.
+    def isusim_preflight():
+        import platform
+        import sys as _sys
+
+        info = {"python": platform.python_version(), "executable": _sys.executable, "machine": platform.machine()}
+        try:
+            import isusim as _pkg
+            from isusim import _isusim as _core
+        except Exception as e:  # noqa: BLE001 - any failure to load is the answer
+            info["error"] = f"{type(e).__name__}: {e}"
+            return info
+        info["version"] = _core.version()
+        info["package"] = os.path.dirname(_pkg.__file__) if getattr(_pkg, "__file__", None) else "?"
+        return info
+
+    return isusim_preflight
+
+
+def preflight(client, timeout: float = PREFLIGHT_TIMEOUT_S) -> dict:
+    """Checks every worker of the client's cluster before a study: each must
+    import the isusim package and have this version of the compiled core.
+    Returns {address: info}; raises ClusterError naming each worker that cannot
+    run the study and what it lacks, or if there are no workers."""
+    scheduler = client.scheduler.address
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except (TimeoutError, OSError):
+        raise ClusterError(f"scheduler {scheduler}: no worker connected within {timeout:g} s; start some with "
+                           f"`dask worker {scheduler}` (docs/distributed.md)") from None
+    workers = _workers(client)
+    check = _make_preflight()
+    token = hashlib.sha256(f"{time.time_ns()}-{os.getpid()}".encode()).hexdigest()[:12]
+    futures = {addr: client.submit(check, key=f"isusim-preflight-{token}-{i}", workers=[addr],
+                                   allow_other_workers=False, pure=False)
+               for i, addr in enumerate(workers)}
+    deadline = time.monotonic() + timeout
+    answers, problems = {}, []
+    expected = _isusim.version()
+    for addr, f in futures.items():
+        who = _worker_name(addr, workers[addr])
+        try:
+            info = f.result(timeout=max(0.1, deadline - time.monotonic()))
+        except (TimeoutError, OSError):
+            if addr in _workers(client):
+                problems.append(f"{who}: did not answer the preflight within {timeout:g} s")
+            continue  # a worker that left meanwhile is no obstacle
+        except Exception as e:  # noqa: BLE001
+            problems.append(f"{who}: the preflight failed: {type(e).__name__}: {e}")
+            continue
+        answers[addr] = info
+        if "error" in info:
+            problems.append(f"{who}: cannot import the isusim package ({info['error']}; Python {info['python']} "
+                            f"at {info['executable']}, {info['machine']})")
+        elif info["version"] != expected:
+            problems.append(f"{who}: has isusim {info['version']} ({info['package']}), this client {expected}")
+    client.cancel(list(futures.values()))
+    if problems:
+        raise ClusterError("the cluster cannot run the study:\n  " + "\n  ".join(problems) +
+                           f"\nEvery worker needs the isusim Python package of version {expected}, built for its "
+                           "machine, importable by the worker's Python (docs/distributed.md).")
+    if not answers:
+        raise ClusterError(f"scheduler {scheduler}: every worker left during the preflight")
+    return answers
+
+
+# ---------------------------------------------------------------------------
+# Signals: the first stops the study at a row boundary, a second at once.
+
+
+class _GracefulStop:
+    def __init__(self, client=None):
+        self.signal = 0
+        self._client = client
+        self._previous = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for s in _SIGNALS:
+                self._previous[s] = signal.signal(s, self._on_signal)
+        return self
+
+    def __exit__(self, *exc):
+        for s, h in self._previous.items():
+            signal.signal(s, h)
+        return False
+
+    def _on_signal(self, signum, frame):
+        if self.signal == 0:
+            self.signal = signum
+            return
+        # A second signal: the process ends now, leaving no temporary file and no worker of local:N behind.
+        _isusim.remove_pending_temporaries()
+        local = getattr(self._client, "_isusim_local", None)
+        for w in list(getattr(local, "workers", {}).values()) if local is not None else []:
+            pid = getattr(getattr(w, "process", None), "pid", None)
+            if pid:
+                with contextlib.suppress(OSError):
+                    os.kill(pid, signal.SIGKILL)
+        os._exit(128 + signum)
+
+    def check(self):
+        if self.signal:
+            raise Interrupted(self.signal)
+
+
+# ---------------------------------------------------------------------------
+# Chunks in flight, results in order
+
+
+def _ordered_results(client, count: int, submit: Callable[[int], object], window: Callable[[], int],
+                     stop: _GracefulStop, on_complete: Callable[[int], None]) -> Iterator:
+    """Yields (i, result) for i = 0 .. count-1 in order while at most window()
+    chunks are in flight or done but not yet yielded. `submit(i)` returns the
+    Future of chunk i; a chunk whose worker died is rerun by the scheduler."""
+    done: queue.Queue = queue.Queue()
+    futures: dict = {}
+    ready: dict = {}
+    next_submit = next_yield = 0
+    try:
+        while next_yield < count:
+            while next_submit < count and next_submit < next_yield + max(1, window()):
+                f = submit(next_submit)
+                f.add_done_callback(functools.partial(lambda q, i, _f: q.put(i), done, next_submit))
+                futures[next_submit] = f
+                next_submit += 1
+            while next_yield not in ready:
+                stop.check()
+                try:
+                    i = done.get(timeout=0.25)
+                except queue.Empty:
+                    continue
+                if i not in futures:
+                    continue
+                ready[i] = _future_result(futures[i], stop)
+                futures.pop(i).release()
+                on_complete(i)
+            yield next_yield, ready.pop(next_yield)
+            next_yield += 1
+    finally:
+        if futures:
+            with contextlib.suppress(Exception):
+                client.cancel(list(futures.values()))
+
+
+def _future_result(f, stop: _GracefulStop):
+    # The result is fetched from the worker that holds it; if that worker died
+    # meanwhile, the scheduler computes the chunk again and the wait goes on.
+    while True:
+        stop.check()
+        try:
+            return f.result(timeout=1.0)
+        except TimeoutError:
+            continue
+
+
+class _Progress:
+    """Cases done as chunks complete: a bar on a terminal, a line per chunk otherwise,
+    or a function's calls (progress=callable)."""
+
+    def __init__(self, what: str, total: int, start: int, show, stream=None):
+        self.what, self.total, self.done, self.start = what, total, start, start
+        self.stream = stream or sys.stderr
+        self.callback = show if callable(show) else None
+        self.enabled = bool(show) and self.callback is None
+        self.tty = self.enabled and self.stream.isatty()
+        self.t0 = time.monotonic()
+        self._last_draw = 0.0
+
+    def chunk_done(self, first: int, count: int, chunk: int, chunks: int, written: int):
+        self.done += count
+        if self.callback is not None:
+            self.callback({"done": self.done, "total": self.total, "written": written, "chunk": chunk,
+                           "chunks": chunks, "first": first, "count": count})
+            return
+        if not self.enabled:
+            return
+        elapsed = max(time.monotonic() - self.t0, 1e-9)
+        rate = (self.done - self.start) / elapsed
+        if self.tty:
+            now = time.monotonic()
+            if now - self._last_draw < 0.1 and self.done < self.total:
+                return
+            self._last_draw = now
+            width = 40
+            filled = int(width * self.done / max(self.total, 1))
+            self.stream.write(f"\r[{'#' * filled:<{width}}] {self.done}/{self.total} {self.what}, {rate:.0f}/s")
+            if self.done >= self.total:
+                self.stream.write("\n")
+        else:
+            self.stream.write(f"isusim: chunk {chunk + 1} of {chunks} done (cases {first} to {first + count - 1}): "
+                              f"{self.done} of {self.total} cases done, {written} written, {rate:.0f} cases/s\n")
+        self.stream.flush()
+
+    def end(self):
+        if self.tty and self.done < self.total:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _threads(client) -> int:
+    return max(1, sum(int(w.get("nthreads", 1)) for w in _workers(client).values()))
+
+
+class _Window:
+    """WINDOW_PER_THREAD chunks per worker thread, the thread count re-read every few seconds."""
+
+    def __init__(self, client):
+        self.client = client
+        self.value = WINDOW_PER_THREAD * _threads(client)
+        self.t = time.monotonic()
+
+    def __call__(self) -> int:
+        if time.monotonic() - self.t > 5.0:
+            self.t = time.monotonic()
+            with contextlib.suppress(Exception):
+                self.value = WINDOW_PER_THREAD * _threads(self.client)
+        return self.value
+
+
+# ---------------------------------------------------------------------------
+# The sweep
+
+
+# The studies a worker has seen, by digest: checked and parsed once per worker.
+_WORKER_SPECS: dict = {}
+
+
+def _sweep_chunk(digest: str, version: str, values: list, vary: list, origin: str, first: int, count: int):
+    """The task of one chunk (runs in a worker): the lines of sweep.csv of cases
+    [first, first + count), with the counts and the first failures."""
+    if _isusim.version() != version:
+        raise ClusterError(f"{_this_worker()}: has isusim {_isusim.version()}, the study's client {version}")
+    spec = _WORKER_SPECS.get(digest)
+    if spec is None:
+        spec = _isusim._SweepSpec(_isusim._Config.from_values([tuple(v) for v in values]), list(vary), origin)
+        if len(_WORKER_SPECS) >= 8:
+            _WORKER_SPECS.clear()
+        _WORKER_SPECS[digest] = spec
+    return spec.chunk(first, count)
+
+
+def _this_worker() -> str:
+    try:
+        from distributed import get_worker
+
+        return f"worker {get_worker().address}"
+    except Exception:  # noqa: BLE001
+        return "a worker"
+
+
+@dataclass
+class _Names:
+    """How the options are named in messages: the command line's or the Python call's."""
+
+    vary: str
+    resume: str
+    out: str
+    scheduler: str
+
+
+_CLI_NAMES = _Names("--vary", "--resume", "--out", "--scheduler")
+_API_NAMES = _Names("sweep(vary=...)", "sweep(resume=True)", "sweep(out=...)", "sweep(client=...)")
+
+
+def sweep(config=None, vary: Union[Mapping[str, object], Sequence] = (), client=None, out="out",
+          chunk_size: Optional[int] = None, resume: bool = False, *, progress=True) -> StudyRun:
+    """A cycle for every combination of the varied values, on a Dask cluster
+    (`python3 -m isusim sweep --scheduler ...`).
+
+    `config` is an isusim.Config (default: the built-in one) and `vary` as in
+    isusim.sweep; `client` a distributed.Client or an address ("tcp://HOST:8786",
+    "local:N"); the files go to the folder `out` (sweep.csv byte for byte that
+    of `isusim sweep` of the same study, sweep.json, manifest.json).
+    `chunk_size` cases per task (default: DEFAULT_CHUNK_SIZE, fewer when that
+    would leave workers idle); `resume`: continue the study whose files are in
+    `out` (the same configuration and axes), skipping the cases written.
+    `progress`: True (a bar on a terminal, a line per chunk otherwise), False,
+    or a function called with a dict (done, total, written, chunk, ...) as each
+    chunk completes.
+
+    Returns a StudyRun (exit_status 4 if some cases failed: their rows say why).
+    Raises InputError on bad input, ClusterError if the cluster cannot run the
+    study, Interrupted (a KeyboardInterrupt) after a signal stopped it with the
+    rows so far written.
+    """
+    from . import Config, _axis
+
+    cfg = config if config is not None else Config()
+    if not isinstance(cfg, Config):
+        raise TypeError(f"sweep(config=...): expected an isusim.Config, got {type(cfg).__name__}")
+    items = list(vary.items() if isinstance(vary, Mapping) else vary)
+    options = [_axis(k, v) for k, v in items]
+    if not options:
+        raise InputError("sweep(vary=...): give at least one key to vary")
+    _chunk_size(chunk_size, 1, 1)  # checked before any work
+    if client is None:
+        raise ValueError("sweep(client=...): give a distributed.Client or an address (\"tcp://HOST:8786\", "
+                         "\"local:N\")")
+    study = _prepare_sweep(cfg._c, options, "sweep(vary=...)", os.fspath(out), resume, _API_NAMES,
+                           [sys.executable] + list(sys.argv))
+    if isinstance(client, str):
+        with cluster(client, option="sweep(client=...)") as c:
+            return _run_sweep(study, c, chunk_size, progress, client)
+    return _run_sweep(study, client, chunk_size, progress, str(client.scheduler.address))
+
+
+def _digest(*parts) -> str:
+    return hashlib.sha256(json.dumps(parts, separators=(",", ":")).encode()).hexdigest()[:20]
+
+
+def _chunk_size(requested: Optional[int], remaining: int, threads: int) -> int:
+    if requested is not None:
+        if isinstance(requested, bool) or not isinstance(requested, int) or not 1 <= requested <= 10_000_000:
+            raise InputError(f"chunk size = {requested!r}: must be a whole number of cases from 1 to 10000000")
+        return requested
+    # Enough chunks that every worker thread gets a few (a study ends with the
+    # slowest chunk), never more cases per chunk than the default.
+    return max(1, min(DEFAULT_CHUNK_SIZE, math.ceil(remaining / (4 * threads))))
+
+
+@dataclass
+class _SweepStudy:
+    """A sweep checked before any cluster or file: its spec, the values and
+    origin its rows are computed with, and what an earlier run wrote (resume)."""
+
+    spec: object
+    values: list
+    options: list
+    origin: str
+    config_toml: str
+    out: str
+    names: _Names
+    command_line: list
+    earlier: Optional[dict] = None
+
+    @property
+    def start(self) -> int:
+        return self.earlier["written"] if self.earlier else 0
+
+
+def _prepare_sweep(native_cfg, options: list, origin: str, out: str, resume: bool, names: _Names,
+                   command_line: list) -> _SweepStudy:
+    spec = _isusim._SweepSpec(native_cfg, options, origin)  # bad input before any work or file
+    if not out:
+        raise InputError(f"{names.out} \"\": name an output folder, e.g. {names.out} out")
+    study = _SweepStudy(spec, [list(v) for v in native_cfg.values()], list(options), origin, native_cfg.to_toml(),
+                        out, names, command_line)
+    if resume:
+        study.earlier = _resume_point(out, spec, study.config_toml, options, names)
+        # The earlier run's values and origin: the resumed rows are those of the
+        # uninterrupted study, messages of failed cases included.
+        study.values, study.origin = study.earlier["values"], study.earlier["origin"]
+        study.spec = _isusim._SweepSpec(_isusim._Config.from_values([tuple(v) for v in study.values]), options,
+                                        study.origin)
+    return study
+
+
+def _run_sweep(study: _SweepStudy, client, chunk_size, progress, scheduler_text: str,
+               on_open: Callable = None) -> StudyRun:
+    infos = preflight(client)
+    workers = _workers(client)
+    threads = sum(int(workers.get(a, {}).get("nthreads", 1)) for a in infos) or 1
+    total, start = study.spec.cases, study.start
+    size = _chunk_size(chunk_size, total - start, threads)
+    chunks = [(first, min(size, total - first)) for first in range(start, total, size)]
+    if on_open is not None:
+        on_open()
+    folder = _isusim._RunFolder(study.out, "sweep", study.command_line, _isusim.now_utc(), study.config_toml,
+                                _isusim.input_files(study.command_line[1:]), study.names.out)
+    try:
+        return _write_sweep(folder, study, client, chunks, size, len(infos), threads, scheduler_text, progress)
+    except Interrupted:
+        raise
+    except BaseException as e:
+        status = 2 if isinstance(e, (InputError, ClusterError)) else 3 if isinstance(e, OutputError) else 1
+        folder.fail(status, str(e))
+        raise
+
+
+def _write_sweep(folder, study: _SweepStudy, client, chunks: list, size: int, n_workers: int, threads: int,
+                 scheduler_text: str, progress) -> StudyRun:
+    spec, start, earlier = study.spec, study.start, study.earlier
+    total = spec.cases
+    version = _isusim.version()
+    digest = _digest(version, study.values, study.options, study.origin)
+    stream = folder.stream("sweep.csv")
+    stream.write(spec.header + "\n")
+    ok = failed = 0
+    failures: list = []
+    if earlier:
+        stream.write(earlier["text"])
+        ok, failed, failures = earlier["ok"], earlier["failed"], list(earlier["failures"])
+    written = start
+
+    def study_entry():
+        entry = {"kind": "sweep", "vary": study.options, "origin": study.origin, "cases": total,
+                 "cases_written": written, "chunk_size": size, "scheduler": scheduler_text, "values": study.values}
+        if earlier:
+            entry["resumed_at_case"] = start
+        return entry
+
+    def submit(i):
+        first, count = chunks[i]
+        return client.submit(_sweep_chunk, digest, version, study.values, study.options, study.origin, first, count,
+                             key=f"isusim-sweep-{digest}-{first}-{count}", pure=True)
+
+    folder.set_entry("study", json.dumps(study_entry()))
+    show = _Progress("cases", total, start, progress)
+    stopped = 0
+    with _GracefulStop(client) as stop:
+        try:
+            results = _ordered_results(client, len(chunks), submit, _Window(client), stop,
+                                       lambda i: show.chunk_done(*chunks[i], i, len(chunks), written))
+            for i, (text, c_ok, c_failed, c_failures) in results:
+                stream.write(text)
+                written += chunks[i][1]
+                ok += c_ok
+                failed += c_failed
+                failures.extend(c_failures[:max(0, 5 - len(failures))])
+        except Interrupted as e:
+            stopped = e.signal
+        finally:
+            show.end()
+    path = stream.commit()
+    summary = {"cases": total, "done": written, "ok": ok, "failed": failed, "scheduler": scheduler_text,
+               "workers": n_workers, "threads": threads, "chunk_size": size, "file": path}
+    if earlier:
+        summary["resumed_at_case"] = start
+    if stopped:
+        summary["interrupted_by"] = _isusim.signal_name(stopped)
+    status = 128 + stopped if stopped else 4 if failed else 0
+    files = [path, folder.write_file("sweep.json", json.dumps(summary, indent=2) + "\n")]
+    folder.set_entry("study", json.dumps(study_entry()))
+    folder.finish(status, bool(stopped))
+    run = StudyRun(summary, status, files, failures)
+    if stopped:
+        e = Interrupted(stopped, f"interrupted by {_isusim.signal_name(stopped)} after {written} of {total} cases; "
+                                 f"{path} holds the rows written so far")
+        e.run = run
+        raise e
+    return run
+
+
+def _resume_point(out: str, spec, config_toml: str, options: list, names: _Names) -> dict:
+    """What an earlier run in `out` wrote, after checking that it is this study:
+    {written, text (its rows), ok, failed, failures, values, origin}."""
+    manifest_path = os.path.join(out, "manifest.json")
+    try:
+        with open(manifest_path, encoding="utf-8") as f:
+            m = json.load(f)
+    except FileNotFoundError:
+        raise InputError(f"{names.resume}: {manifest_path} does not exist: there is no earlier study in {out} to "
+                         "resume (run without it to start one)") from None
+    except (OSError, ValueError) as e:
+        raise InputError(f"{names.resume}: cannot read {manifest_path}: {e}") from None
+    study = m.get("study") if isinstance(m, dict) else None
+    if m.get("command") != "sweep" or not isinstance(study, dict) or study.get("kind") != "sweep":
+        what = f"`isusim {m.get('command')}`" if isinstance(m, dict) and m.get("command") else "another program"
+        raise InputError(f"{names.resume}: {out} holds the files of {what}, not of a distributed sweep "
+                         "(python3 -m isusim sweep --scheduler ...): nothing to resume")
+    if m.get("isusim_version") != _isusim.version():
+        raise InputError(f"{names.resume}: {out} was written by isusim {m.get('isusim_version')}, this is "
+                         f"{_isusim.version()}: its rows may differ; start the study again")
+    if m.get("configuration") != config_toml:
+        raise InputError(f"{names.resume}: {out} holds a study of another configuration: "
+                         f"{_config_difference(m.get('configuration', ''), config_toml)}; resume with the same "
+                         "configuration (-c files and --set values), or start the study in another folder")
+    try:
+        earlier_spec = _isusim._SweepSpec(_isusim._Config.from_values([tuple(v) for v in study["values"]]),
+                                          list(study["vary"]), str(study["origin"]))
+    except (KeyError, TypeError, ValueError) as e:
+        raise InputError(f"{names.resume}: {manifest_path} does not describe its study ({e}); start it again") \
+            from None
+    axes_now, axes_then = spec.axes, earlier_spec.axes
+    if axes_now != axes_then:
+        raise InputError(f"{names.resume}: {out} holds a study of other axes: "
+                         f"{_axes_difference(axes_then, axes_now, study['vary'], options)}; resume with the same "
+                         f"{names.vary} options, or start the study in another folder")
+    written = study.get("cases_written", 0)
+    if not isinstance(written, int) or not 0 <= written <= spec.cases:
+        raise InputError(f"{names.resume}: {manifest_path}: cases_written = {written!r} is not a number of cases "
+                         f"of this study (0 to {spec.cases})")
+    state = {"written": written, "text": "", "ok": 0, "failed": 0, "failures": [], "values": study["values"],
+             "origin": str(study["origin"])}
+    if written:
+        state.update(_read_rows(os.path.join(out, "sweep.csv"), spec.header, written, names))
+    return state
+
+
+def _read_rows(path: str, header: str, written: int, names: _Names) -> dict:
+    """The first `written` rows of an earlier sweep.csv, checked: its header is
+    this study's and its rows are cases 0, 1, ... written - 1."""
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            text = f.read()
+    except OSError as e:
+        raise InputError(f"{names.resume}: cannot read {path}, which should hold {written} rows: "
+                         f"{e.strerror or e}") from None
+    first_line, _, body = text.partition("\n")
+    if first_line != header:
+        raise InputError(f"{names.resume}: {path} is not this study's table (its header differs)")
+    rows = list(csv.reader(io.StringIO(body, newline="")))
+    columns = header.split(",")
+    status_col, error_col = columns.index("status"), len(columns) - 1
+    if len(rows) != written or any(len(r) != len(columns) or r[0] != str(i) for i, r in enumerate(rows)):
+        raise InputError(f"{names.resume}: {path} holds {len(rows)} rows where the manifest records {written} "
+                         "cases written in order: start the study again")
+    failed_rows = [(i, r[error_col]) for i, r in enumerate(rows) if r[status_col] != "ok"]
+    return {"text": body, "ok": written - len(failed_rows), "failed": len(failed_rows), "failures": failed_rows[:5]}
+
+
+def _flat_toml(text: str) -> dict:
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return {}
+    return {f"{s}.{k}": v for s, table in doc.items() if isinstance(table, dict) for k, v in table.items()}
+
+
+def _config_difference(then: str, now: str) -> str:
+    a, b = _flat_toml(then), _flat_toml(now)
+    diffs = []
+    for key in sorted(set(a) | set(b)):
+        if a.get(key) != b.get(key):
+            show = lambda d: json.dumps(d[key]) if key in d else "not set"
+            diffs.append(f"{key} = {show(a)} there, {show(b)} now")
+    return "; ".join(diffs[:5]) + ("; ..." if len(diffs) > 5 else "") if diffs else "the configurations differ"
+
+
+def _axes_difference(then: list, now: list, vary_then: list, vary_now: list) -> str:
+    keys_then, keys_now = [k for k, _ in then], [k for k, _ in now]
+    if keys_then != keys_now:
+        return f"it varies {', '.join(keys_then)}; this run {', '.join(keys_now)}"
+    for (key, v_then), (_, v_now) in zip(then, now):
+        if v_then != v_now:
+            if len(v_then) != len(v_now):
+                return f"{key} has {len(v_then)} values there ({_vary_of(key, vary_then)}), {len(v_now)} now"
+            j = next(i for i, (x, y) in enumerate(zip(v_then, v_now)) if x != y)
+            return f"{key} value {j + 1} is {v_then[j]} there, {v_now[j]} now"
+    return "the axes differ"
+
+
+def _vary_of(key: str, vary: list) -> str:
+    return next((v for v in vary if v.split("=", 1)[0] == key), key)
+
+
+# ---------------------------------------------------------------------------
+# The command line: python3 -m isusim sweep ... --scheduler ...
+
+
+def add_sweep_parser(sub) -> None:
+    """The `sweep` subcommand of `python3 -m isusim`: the options of `isusim sweep`
+    (but --threads) and those of the cluster."""
+    p = sub.add_parser("sweep", help="isusim sweep on a Dask cluster (docs/distributed.md)",
+                       description="A cycle for every combination of --vary values, computed on a Dask cluster; "
+                                   "the files of `isusim sweep` (sweep.csv byte for byte the same). Exit status: 0 "
+                                   "ok; 1 numerical or internal failure; 2 bad input, a scheduler that cannot be "
+                                   "reached or a worker that cannot run isusim; 3 an output file could not be "
+                                   "written; 4 some cases failed (their rows say why); 128+N interrupted by signal "
+                                   "N (continue with --resume).")
+    p.add_argument("--vary", action="append", required=True, metavar="KEY=FROM:TO:COUNT|KEY=V1,V2,...",
+                   help="a key and its values, e.g. --vary damper.orifice_diameter=\"3 mm:6 mm:13\" "
+                        "(repeatable: one axis each; the last varies fastest)")
+    p.add_argument("-c", "--config", action="append", default=[], metavar="FILE",
+                   help="TOML configuration file, merged in order over the built-in one (repeatable)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override one key: --set damper.orifice_diameter=\"4.5 mm\" (repeatable; a bare number is SI)")
+    p.add_argument("-o", "--out", default="out", metavar="DIR", help="folder for the files and OUT/manifest.json "
+                                                                     "(default: out)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object on stdout")
+    p.add_argument("--plot", action="store_true", help="draw the figures of this run into OUT as PNG")
+    p.add_argument("--scheduler", required=True, metavar="tcp://HOST:8786|local:N",
+                   help="a running Dask scheduler, or local:N to start N worker processes on this machine")
+    p.add_argument("--chunk-size", type=int, default=None, metavar="N",
+                   help=f"cases per task (default {DEFAULT_CHUNK_SIZE}, fewer if that leaves workers idle)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the study in OUT (stopped by a signal), skipping the cases written; refuses "
+                        "another configuration or other axes")
+    p.add_argument("--timeout", type=float, default=CONNECT_TIMEOUT_S, metavar="SECONDS",
+                   help=f"to reach the scheduler (default {CONNECT_TIMEOUT_S:g})")
+
+
+def _print_summary(summary: dict, files: list, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(summary))
+    else:
+        for k, v in summary.items():
+            print(f"{k} = {json.dumps(v)}")
+        for f in files:
+            print(f"wrote {f}")
+    sys.stdout.flush()
+
+
+def run_sweep_command(args, argv: Sequence[str]) -> int:
+    """`python3 -m isusim sweep`: the exit status of the command line."""
+    command_line = [sys.executable, "-m", "isusim"] + list(argv)
+    opened = {"folder": False}
+    try:
+        if not (args.timeout > 0 and math.isfinite(args.timeout)):
+            raise InputError(f"--timeout = {args.timeout:g}: must be a number of seconds > 0")
+        if args.chunk_size is not None and not 1 <= args.chunk_size <= 10_000_000:
+            raise InputError(f"--chunk-size = {args.chunk_size}: must be from 1 to 10000000 cases")
+        cfg = _isusim._Config.defaults()
+        for path in args.config:
+            cfg.merge_file(path)
+        for assignment in args.set:
+            cfg.set_assignment(assignment)
+        # Bad input, and a folder that cannot be resumed, before the cluster (exit 2).
+        study = _prepare_sweep(cfg, list(args.vary), "--vary", args.out, args.resume, _CLI_NAMES, command_line)
+        with cluster(args.scheduler, timeout=args.timeout, option="--scheduler") as client:
+            run = _run_sweep(study, client, args.chunk_size, True, args.scheduler,
+                             on_open=lambda: opened.update(folder=True))
+    except Interrupted as e:
+        if getattr(e, "run", None) is not None:
+            _print_summary(e.run.summary, e.run.files, args.json)
+        print(f"isusim: {e}" + ("; continue with --resume" if opened["folder"] else ""), file=sys.stderr)
+        return 128 + e.signal
+    except (InputError, ClusterError) as e:
+        print(f"isusim: error: {e}", file=sys.stderr)
+        return 2
+    except OutputError as e:
+        print(f"isusim: error: {e}", file=sys.stderr)
+        return 3
+    except NumericalError as e:
+        print(f"isusim: numerical failure: {e}", file=sys.stderr)
+        return 1
+    except Exception as e:  # noqa: BLE001 - a worker's failure, the cluster's, ours: said, exit 1
+        print(f"isusim: internal error: {type(e).__name__}: {e}", file=sys.stderr)
+        return 1
+    _print_summary(run.summary, run.files, args.json)
+    if run.summary["failed"]:
+        path = run.summary["file"]
+        print(f"isusim: {run.summary['failed']} of {run.summary['done']} cases failed (status = error in {path}); "
+              f"the first {len(run.failures)}:", file=sys.stderr)
+        for index, reason in run.failures:
+            print(f"  case {index}: {reason}", file=sys.stderr)
+    if args.plot:
+        from . import __main__ as cli
+
+        status = cli._plot(args.out)
+        if status:
+            return status
+    return run.exit_status

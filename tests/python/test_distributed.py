@@ -1,0 +1,242 @@
+"""The distributed sweep (isusim.distributed, `python3 -m isusim sweep --scheduler`)
+against the local command line: sweep.csv byte for byte that of `isusim sweep`
+of the same study, with a worker killed in the middle, after a stop by SIGINT
+and --resume, and the errors of a cluster that cannot run the study.
+
+The clusters are real: LocalCluster worker processes, a `dask worker` process
+without the isusim package, a port where no scheduler listens. Waits are on
+events (a line of progress, a worker seen by the scheduler), with generous
+timeouts for a loaded 2-core machine; nothing sleeps to synchronise.
+"""
+
+import contextlib
+import csv
+import json
+import os
+import queue
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+distributed = pytest.importorskip("distributed")
+
+import isusim  # noqa: E402
+import isusim.distributed as dist  # noqa: E402
+from conftest import isusim_binary  # noqa: E402
+
+TIMEOUT_S = 240  # a whole run on a loaded machine, never reached when things work
+
+# 2000 cases, 500 of which fail (an inner diameter beyond the outer one): the
+# rows of failed cases, with their quoted reasons, are compared too.
+VARY_2000 = ["spring.inner_diameter=31 mm,32 mm,70 mm,33 mm", "damper.orifice_diameter=3 mm:6 mm:500"]
+
+
+def python_cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "isusim", *args], capture_output=True, text=True,
+                          timeout=TIMEOUT_S, **kw)
+
+
+def local_sweep(vary, out, sets=(), messages=None):
+    """sweep.csv of `isusim sweep` (the C++ command line, 2 threads) as bytes; its
+    lines about failed cases appended to `messages`."""
+    args = [isusim_binary(), "sweep", "--threads", "2", "-o", str(out)]
+    for v in vary:
+        args += ["--vary", v]
+    for s in sets:
+        args += ["--set", s]
+    p = subprocess.run(args, capture_output=True, text=True, timeout=TIMEOUT_S)
+    assert p.returncode in (0, 4), p.stderr
+    if messages is not None:
+        messages += failure_lines(p.stderr)
+    return (out / "sweep.csv").read_bytes()
+
+
+def failure_lines(stderr):
+    return [line for line in stderr.splitlines() if "cases failed" in line or line.startswith("  case ")]
+
+
+def manifest(folder):
+    return json.loads((folder / "manifest.json").read_text())
+
+
+def vary_args(vary):
+    return [a for v in vary for a in ("--vary", v)]
+
+
+@pytest.fixture(scope="module")
+def client():
+    """Two single-threaded worker processes, shared by the tests that drive the Python API."""
+    with dist.cluster("local:2") as c:
+        yield c
+
+
+def test_a_2000_case_sweep_on_local_2_equals_isusim_sweep_byte_for_byte(tmp_path):
+    messages = []
+    want = local_sweep(VARY_2000, tmp_path / "local", messages=messages)
+    p = python_cli("sweep", *vary_args(VARY_2000), "--scheduler", "local:2", "--chunk-size", "150",
+                   "-o", str(tmp_path / "dask"))
+    assert p.returncode == 4, p.stderr  # as the local command: completed, some cases failed
+    assert (tmp_path / "dask" / "sweep.csv").read_bytes() == want
+    # The same report of the failed cases, the folder aside.
+    assert [m.replace("dask", "local") for m in failure_lines(p.stderr)] == messages
+    assert messages[0].startswith("isusim: 500 of 2000 cases failed")
+    assert messages[1].startswith("  case 1000: spring.inner_diameter = 70 mm: must be below spring.outer_diameter")
+    summary = json.loads((tmp_path / "dask" / "sweep.json").read_text())
+    assert (summary["cases"], summary["done"], summary["ok"], summary["failed"]) == (2000, 2000, 1500, 500)
+    assert summary["workers"] == 2 and summary["chunk_size"] == 150
+    m, m_local = manifest(tmp_path / "dask"), manifest(tmp_path / "local")
+    assert m["complete"] is True and m["exit_status"] == 4 and m["status"] == "completed with failed cases"
+    assert m["files"] == m_local["files"] == ["sweep.csv", "sweep.json"]
+    assert m["configuration"] == m_local["configuration"]
+    assert m["study"]["cases_written"] == 2000
+    # Progress without a terminal: a line per chunk, 14 chunks of 150 cases (the last of 50).
+    assert p.stderr.count("isusim: chunk ") == 14, p.stderr
+
+
+def test_killing_a_worker_in_the_middle_loses_no_row(client, tmp_path):
+    vary = ["damper.orifice_diameter=3 mm:6 mm:100", "motion.frequency=0.5 Hz:1 Hz:20"]
+    want = local_sweep(vary, tmp_path / "local")
+    before = set(client.scheduler_info()["workers"])
+    killed = []
+
+    def kill_a_busy_worker(progress):
+        if killed:
+            return
+        # The worker with chunks assigned (running or queued) now, through the client.
+        busy = [addr for addr, keys in client.processing().items() if keys]
+        assert busy, "no chunk in flight after the first completed"
+        pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+        os.kill(pid, signal.SIGKILL)
+        killed.append((busy[0], progress["done"]))
+
+    run = dist.sweep(isusim.Config(), {"damper.orifice_diameter": "3 mm:6 mm:100", "motion.frequency":
+                                       "0.5 Hz:1 Hz:20"}, client=client, out=tmp_path / "dask", chunk_size=50,
+                     progress=kill_a_busy_worker)
+    assert killed and killed[0][1] < 2000  # killed in the middle of the study
+    assert run.exit_status == 0 and run.summary["done"] == 2000
+    assert (tmp_path / "dask" / "sweep.csv").read_bytes() == want
+    assert killed[0][0] in before and killed[0][0] not in client.scheduler_info()["workers"]  # it did die
+
+
+def test_failed_cases_are_rows_with_their_reason_as_locally(client, tmp_path):
+    vary = ["spring.inner_diameter=31 mm,70 mm"]
+    want = local_sweep(vary, tmp_path / "local")
+    run = dist.sweep(isusim.Config(), {"spring.inner_diameter": ["31 mm", "70 mm"]}, client=client,
+                     out=tmp_path / "dask", progress=False)
+    assert run.exit_status == 4
+    assert run.summary["failed"] == 1 and run.summary["ok"] == 1
+    assert run.failures[0][0] == 1 and "spring.inner_diameter = 70 mm: must be below" in run.failures[0][1]
+    got = (tmp_path / "dask" / "sweep.csv").read_bytes()
+    # The messages of the Python call name it where the command line names --vary;
+    # the rows are otherwise the command line's.
+    assert got.replace(b"sweep(vary=...)", b"--vary") == want
+    rows = list(csv.DictReader(open(tmp_path / "dask" / "sweep.csv", newline="")))
+    assert [r["status"] for r in rows] == ["ok", "error"]
+
+
+def _lines(stream, q):
+    for line in iter(stream.readline, ""):
+        q.put(line)
+    q.put(None)
+
+
+def test_a_study_stopped_by_sigint_resumes_to_the_same_file(tmp_path):
+    vary = ["damper.orifice_diameter=3 mm:6 mm:100", "motion.frequency=0.5 Hz:1 Hz:40"]
+    sets = ["simulation.samples_per_cycle=4000"]  # slower cases: the signal comes well before the end
+    want = local_sweep(vary, tmp_path / "local", sets)
+    out = tmp_path / "dask"
+    args = [sys.executable, "-m", "isusim", "sweep", *vary_args(vary), "--set", sets[0], "--scheduler", "local:2",
+            "--chunk-size", "50", "-o", str(out)]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lines: queue.Queue = queue.Queue()
+    threading.Thread(target=_lines, args=(proc.stderr, lines), daemon=True).start()
+    try:
+        seen = []
+        while True:  # until rows have been written (the line of a chunk says how many)
+            line = lines.get(timeout=TIMEOUT_S)
+            assert line is not None, "".join(seen)
+            seen.append(line)
+            if line.startswith("isusim: chunk ") and " 0 written" not in line:
+                break
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=TIMEOUT_S)  # stderr is read by the thread; stdout (the summary) is short
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    rest = []
+    while (line := lines.get(timeout=10)) is not None:
+        rest.append(line)
+    assert proc.returncode == 128 + signal.SIGINT, "".join(seen + rest)
+    assert any("interrupted by SIGINT" in line and "--resume" in line for line in rest), rest
+    assert "interrupted_by = \"SIGINT\"" in proc.stdout.read()
+    m = manifest(out)
+    assert m["complete"] is False and m["status"] == "interrupted by SIGINT" and m["exit_status"] == 130
+    written = m["study"]["cases_written"]
+    assert 0 < written < 4000
+    partial = (out / "sweep.csv").read_bytes()
+    assert want.startswith(partial)  # the rows so far, whole and in order
+    assert partial.count(b"\n") == written + 1
+    assert not [n for n in os.listdir(out) if n.startswith(".")]  # no temporary left
+
+    # Another study is refused, naming the difference; then the same one resumes.
+    p = python_cli("sweep", *vary_args(vary), "--set", "simulation.samples_per_cycle=3000", "--scheduler", "local:2",
+                   "-o", str(out), "--resume")
+    assert p.returncode == 2 and "simulation.samples_per_cycle = 4000 there, 3000 now" in p.stderr, p.stderr
+    p = python_cli("sweep", "--vary", vary[0], "--vary", "motion.frequency=0.5 Hz:1 Hz:41", "--set", sets[0],
+                   "--scheduler", "local:2", "-o", str(out), "--resume")
+    assert p.returncode == 2 and "motion.frequency has 40 values there" in p.stderr, p.stderr
+    assert (out / "sweep.csv").read_bytes() == partial  # refusals leave the folder as it was
+
+    p = python_cli("sweep", *vary_args(vary), "--set", sets[0], "--scheduler", "local:2", "-o", str(out), "--resume",
+                   "--json")
+    assert p.returncode == 0, p.stderr
+    summary = json.loads(p.stdout)
+    assert summary["resumed_at_case"] == written and summary["done"] == 4000
+    assert (out / "sweep.csv").read_bytes() == want
+    m = manifest(out)
+    assert m["complete"] is True and m["status"] == "ok" and m["study"]["cases_written"] == 4000
+
+
+def test_an_unreachable_scheduler_is_named_with_exit_2(tmp_path):
+    with socket.socket() as s:  # a port where nothing listens
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    p = python_cli("sweep", "--vary", "motion.frequency=0.5 Hz,1 Hz", "--scheduler", address, "--timeout", "3",
+                   "-o", str(tmp_path / "out"))
+    assert p.returncode == 2, p.stderr
+    assert f"--scheduler {address}: cannot reach the scheduler within 3 s" in p.stderr, p.stderr
+    assert not (tmp_path / "out").exists()  # nothing written
+
+
+def test_a_worker_without_the_isusim_package_is_named(tmp_path):
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=0, processes=False, protocol="tcp", dashboard_address=None) as scheduler, \
+            Client(scheduler, set_as_default=False) as watcher:
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+        worker = subprocess.Popen(["dask", "worker", scheduler.scheduler_address, "--nthreads", "1", "--no-nanny",
+                                   "--name", "bare", "--no-dashboard"], cwd=tmp_path, env=env,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            deadline = time.monotonic() + TIMEOUT_S
+            while not watcher.scheduler_info()["workers"]:  # the worker process up and connected
+                assert worker.poll() is None, "dask worker ended"
+                assert time.monotonic() < deadline, "dask worker did not connect"
+                with contextlib.suppress(TimeoutError):
+                    watcher.wait_for_workers(1, timeout=2)
+            p = python_cli("sweep", "--vary", "motion.frequency=0.5 Hz,1 Hz", "--scheduler",
+                           scheduler.scheduler_address, "-o", str(tmp_path / "out"))
+        finally:
+            worker.kill()
+            worker.wait(timeout=60)
+    assert p.returncode == 2, p.stderr
+    assert "(name bare" in p.stderr and "cannot import the isusim package (ModuleNotFoundError: No module named " \
+                                       "'isusim'" in p.stderr, p.stderr
+    assert f"version {isusim._isusim.version()}" in p.stderr
+    assert not (tmp_path / "out").exists()
