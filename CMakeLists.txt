@@ -21,6 +21,15 @@ find_package(nlohmann_json REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(SUNDIALS REQUIRED)
+# NLopt (Debian's libnlopt-cxx-dev): the C++ header over the C library. Its
+# CMake package is installed twice (nlopt/, nlopt_cxx/); either target works.
+find_package(NLopt REQUIRED)
+if(TARGET NLopt::nlopt)
+  set(ISUSIM_NLOPT_TARGET NLopt::nlopt)
+else()
+  set(ISUSIM_NLOPT_TARGET NLopt::nlopt_cxx)
+endif()
 
 add_library(isusim_warnings INTERFACE)
 target_compile_options(isusim_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${ISUSIM_WERROR}>:-Werror>)
@@ -41,7 +50,9 @@ endif()
 # The library, one folder per layer (docs/model.md): core (units, conventions,
 # errors), config (the validated parameters), unit (the physical parts of the
 # suspension unit), motion (prescribed wheel motions), quasistatic (stepping the
-# quasi-static cycle), studies (what the commands compute), io (tables and files).
+# quasi-static cycle), transient (the time-domain unit and its CVODE
+# integration), studies (what the commands compute), design (optimisation,
+# tolerance analysis and fits of design studies), io (tables and files).
 # Compiled once (position-independent objects) into the static isusim_core, which
 # the command line, the tests and the Python extension link, and into the shared
 # libisusim_core that `cmake --install` installs for other projects (see below).
@@ -58,12 +69,28 @@ add_library(isusim_objects OBJECT
   src/unit/nitrogen.cpp
   src/unit/unit.cpp
   src/motion/motion.cpp
+  src/motion/motion_file.cpp
+  src/motion/wheel_input.cpp
   src/quasistatic/cycle.cpp
+  src/transient/hydraulic_model.cpp
+  src/transient/integrator.cpp
+  src/transient/transient.cpp
   src/studies/studies.cpp
   src/studies/bench_data.cpp
   src/studies/calibration.cpp
   src/studies/gas.cpp
+  src/studies/transient_study.cpp
+  src/studies/least_squares.cpp
+  src/studies/registry.cpp
+  src/design/study.cpp
+  src/design/evaluate.cpp
+  src/design/optimize.cpp
+  src/design/sampling.cpp
+  src/design/tolerance.cpp
+  src/design/loops.cpp
+  src/design/fit.cpp
   src/io/table.cpp
+  src/io/csv.cpp
   src/io/atomic_file.cpp
   src/io/run_folder.cpp
 )
@@ -75,10 +102,14 @@ function(isusim_core_usage target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_link_libraries(${target}
     PUBLIC fmt::fmt nlohmann_json::nlohmann_json Boost::headers Threads::Threads
-    PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus> Ceres::ceres $<BUILD_INTERFACE:isusim_warnings>)
+    PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus> Ceres::ceres ${ISUSIM_NLOPT_TARGET}
+            SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+            $<BUILD_INTERFACE:isusim_warnings>)
 endfunction()
 isusim_core_usage(isusim_objects)
 target_compile_definitions(isusim_objects PRIVATE ISUSIM_VERSION="${PROJECT_VERSION}")
+# Private headers of the library (src/studies/least_squares.h: Ceres stays out of include/).
+target_include_directories(isusim_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Exported functions stay inlinable inside the shared library.
 target_compile_options(isusim_objects PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 add_library(isusim_core STATIC $<TARGET_OBJECTS:isusim_objects>)
@@ -99,6 +130,12 @@ add_executable(isusim
   apps/isusim/cmd_sweep.cpp
   apps/isusim/cmd_calibrate.cpp
   apps/isusim/cmd_gas.cpp
+  apps/isusim/cmd_transient.cpp
+  apps/isusim/cmd_optimize.cpp
+  apps/isusim/cmd_tolerance.cpp
+  apps/isusim/cmd_fit.cpp
+  apps/isusim/design_options.cpp
+  apps/isusim/progress.cpp
 )
 target_link_libraries(isusim PRIVATE isusim::core CLI11::CLI11 isusim_warnings)
 target_compile_definitions(isusim PRIVATE ISUSIM_VERSION="${PROJECT_VERSION}")

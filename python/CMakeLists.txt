@@ -11,7 +11,8 @@ target_compile_definitions(isusim PRIVATE ISUSIM_PYTHON_EXECUTABLE="${Python3_EX
 set(ISUSIM_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/isusim)
 
 # NO_EXTRAS: no LTO (its serial-compilation notice would be the only warning of the build).
-pybind11_add_module(_isusim MODULE NO_EXTRAS src/module.cpp src/bind_config.cpp src/bind_studies.cpp src/bind_io.cpp)
+pybind11_add_module(_isusim MODULE NO_EXTRAS src/module.cpp src/bind_config.cpp src/bind_studies.cpp
+                     src/bind_io.cpp src/bind_transient.cpp src/bind_design.cpp)
 target_link_libraries(_isusim PRIVATE isusim::core isusim_warnings)
 set_target_properties(_isusim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ISUSIM_PY_PACKAGE_DIR})
 
@@ -54,13 +55,17 @@ if(ISUSIM_BUILD_TESTS)
   add_test(NAME python_paper_smoke
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_SOURCE_DIR}/tests/python/test_paper_smoke.py)
+  # The design commands (optimize, tolerance, fit) end to end, with figures.
+  add_test(NAME python_design
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_design.py)
   # The command line's files, signals, exit statuses, messages and figures.
   add_test(NAME python_cli_files
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_files.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_command_line.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_plot.py)
-  set_tests_properties(python_bindings python_paper_smoke python_cli_files PROPERTIES
+  set_tests_properties(python_bindings python_paper_smoke python_design python_cli_files PROPERTIES
                        ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python" TIMEOUT 300)
   # The distributed sweep on real Dask clusters (LocalCluster processes, a bare
   # `dask worker`), against the command line: about 45 s on 2 loaded cores.

@@ -26,6 +26,11 @@ isusim_add_test(studies/test_calibration)
 isusim_add_test(studies/test_studies)
 isusim_add_test(io/test_atomic_file)
 isusim_add_test(unit/test_gas_spring)
+isusim_add_test(design/test_study)
+isusim_add_test(design/test_sampling)
+isusim_add_test(design/test_optimize)
+isusim_add_test(design/test_tolerance)
+isusim_add_test(design/test_fit)
 
 # Bad input through the command line and the configuration reference.
 isusim_add_test(cli/test_bad_input)
@@ -49,3 +54,9 @@ if(ISUSIM_INSTALLABLE)
                    ${ISUSIM_INSTALL_TEST_PYTHON})
   set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 300)
 endif()
+
+# The time-domain unit (docs/model.md §11).
+isusim_add_test(motion/test_motion_file)
+isusim_add_test(transient/test_integrator)
+isusim_add_test(transient/test_hydraulic_model)
+isusim_add_test(transient/test_transient)

@@ -33,7 +33,8 @@ foreach(dir fmt toml++ nlohmann boost)
 endforeach()
 
 # Every file of the core library except src/studies/calibration.cpp and
-# src/studies/bench_data.cpp (Ceres); the studies of the page do not use them.
+# src/studies/bench_data.cpp (Ceres) and the time-domain unit (src/transient/,
+# src/studies/transient_study.cpp: SUNDIALS); the studies of the page do not use them.
 add_library(isusim_core_web STATIC
   ${ISUSIM_ROOT}/src/core/units.cpp
   ${ISUSIM_ROOT}/src/core/number.cpp
@@ -46,6 +47,8 @@ add_library(isusim_core_web STATIC
   ${ISUSIM_ROOT}/src/unit/nitrogen.cpp
   ${ISUSIM_ROOT}/src/unit/unit.cpp
   ${ISUSIM_ROOT}/src/motion/motion.cpp
+  ${ISUSIM_ROOT}/src/motion/motion_file.cpp
+  ${ISUSIM_ROOT}/src/motion/wheel_input.cpp
   ${ISUSIM_ROOT}/src/quasistatic/cycle.cpp
   ${ISUSIM_ROOT}/src/studies/studies.cpp
   ${ISUSIM_ROOT}/src/studies/gas.cpp

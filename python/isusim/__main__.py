@@ -1,8 +1,9 @@
 """Command line of the Python package: ``python3 -m isusim paper --out DIR`` (the
 paper's studies), ``python3 -m isusim plot DIR`` (the figures of a run of
-``isusim``; what ``isusim ... --plot`` runs) and ``python3 -m isusim sweep ...
---scheduler tcp://HOST:8786|local:N`` (``isusim sweep`` on a Dask cluster,
-docs/distributed.md)."""
+``isusim``; what ``isusim ... --plot`` runs), ``python3 -m isusim motions
+--out DIR`` (the bump and random-road motion files, python/isusim/road.py) and
+``python3 -m isusim sweep ... --scheduler tcp://HOST:8786|local:N`` (``isusim sweep``
+on a Dask cluster, docs/distributed.md)."""
 
 from __future__ import annotations
 
@@ -22,6 +23,9 @@ def main(argv=None) -> int:
     p.add_argument("--threads", type=int, default=None, help="threads of the sweep (default: all cores)")
     pl = sub.add_parser("plot", help="draw the figures of the isusim run in DIR (read from DIR/manifest.json) as PNG")
     pl.add_argument("dir", metavar="DIR", help="output folder of a run of isusim (its -o)")
+    mo = sub.add_parser("motions", help="write the bump and the seeded random-road motion CSVs (t_s,W_D_m) into DIR")
+    mo.add_argument("--out", default="examples/motions", help="output folder (default: examples/motions)")
+    mo.add_argument("--seed", type=int, default=14, help="seed of the random road (default: 14)")
     from isusim import distributed
 
     distributed.add_sweep_parser(sub)
@@ -31,6 +35,12 @@ def main(argv=None) -> int:
         return _plot(args.dir)
     if args.command == "sweep":
         return distributed.run_sweep_command(args, argv)
+    if args.command == "motions":
+        from isusim import road
+
+        for path in road.write_examples(args.out, seed=args.seed):
+            print(f"wrote {path}")
+        return 0
 
     from isusim import paper
 

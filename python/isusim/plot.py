@@ -13,7 +13,11 @@ draws one PNG per kind of table:
   value of the other keys -> ``sweep_energy.png``;
 - ``spring.csv``: the stack force, loading and unloading -> ``spring_characteristic.png``;
 - ``bench.csv`` (``isusim damper --bench``): bench points and model -> ``bench_pQ.png``;
-- ``calibration.csv``: measured and fitted p-Q with residuals -> ``calibration_fit.png``.
+- ``calibration.csv``: measured and fitted p-Q with residuals -> ``calibration_fit.png``;
+- ``history.csv``, ``pareto.csv`` (``isusim optimize``): ``convergence.png``, ``pareto.png``;
+  ``histograms.csv``, ``sensitivity.csv`` (``isusim tolerance``): ``histograms.png``,
+  ``sensitivity.png``; ``residuals.csv`` (``isusim fit``): ``residuals.png``
+  (isusim/design_plot.py).
 
 Each PNG is written to a temporary name and renamed when complete, and is
 added to the manifest's list of files, so that a later run in the folder
@@ -289,6 +293,18 @@ def plot_calibration_run(plt, out_dir: str, run: dict) -> str:
     return _atomic_write(out_dir, "calibration_fit.png", lambda path: plot_calibration(points, path))
 
 
+def _design_figure(csv_name: str, png: str, function: str) -> Callable:
+    """A figure of the design commands (isusim/design_plot.py) as a figure of a run."""
+
+    def draw(plt, out_dir: str, run: dict) -> str:
+        from . import design_plot
+
+        table = design_plot.read_table(os.path.join(out_dir, csv_name))
+        return _atomic_write(out_dir, png, lambda path: getattr(design_plot, function)(table, path))
+
+    return draw
+
+
 # File of a run -> its figure, in this order.
 FIGURES: tuple[tuple[str, Callable], ...] = (
     ("cycle.csv", plot_cycle),
@@ -298,6 +314,12 @@ FIGURES: tuple[tuple[str, Callable], ...] = (
     ("spring.csv", plot_spring),
     ("bench.csv", plot_bench),
     ("calibration.csv", plot_calibration_run),
+    # isusim optimize, tolerance, fit (docs/design.md)
+    ("history.csv", _design_figure("history.csv", "convergence.png", "plot_convergence")),
+    ("pareto.csv", _design_figure("pareto.csv", "pareto.png", "plot_pareto")),
+    ("histograms.csv", _design_figure("histograms.csv", "histograms.png", "plot_histograms")),
+    ("sensitivity.csv", _design_figure("sensitivity.csv", "sensitivity.png", "plot_sensitivity")),
+    ("residuals.csv", _design_figure("residuals.csv", "residuals.png", "plot_residuals")),
 )
 
 

@@ -411,6 +411,13 @@ Instant evaluate_instant(const UnitModel& m, const ValveState& previous, double 
 }
 
 CycleResult run_cycle(const UnitModel& m, const CycleOptions& options) {
+  if (m.params.motion.kind != MotionKind::paper) {
+    throw InputError(fmt::format("motion.kind = \"{}\": the quasi-static cycle runs the paper's motion (Eq. 9, motion.kind = "
+                                 "\"paper\"); `isusim transient` runs the others",
+                                 m.params.motion.kind == MotionKind::sine    ? "sine"
+                                 : m.params.motion.kind == MotionKind::chirp ? "chirp"
+                                                                             : "file"));
+  }
   const int N = m.params.simulation.samples_per_cycle;
   const int cycles = m.params.simulation.cycles;
   const double dt = 1.0 / (m.motion.frequency_Hz * N);
@@ -470,6 +477,33 @@ CycleResult run_cycle(const UnitModel& m, const CycleOptions& options) {
     if (options.keep_samples) result.samples.push_back(s);
   }
   return result;
+}
+
+std::vector<CycleSample> run_sampled_motion(const UnitModel& m, const SampledMotion& motion, bool with_angles) {
+  if (has_thermal_state(m.gas.gas)) {
+    throw InputError("a sampled wheel motion is evaluated with a gas on its process curve: gas.process = "
+                     "\"heat_transfer\" (the gas temperature as state) is integrated only along the prescribed "
+                     "motion; use gas.process = \"adiabatic\" or \"isothermal\"");
+  }
+  const std::size_t n = motion.t_s.size();
+  std::vector<CycleSample> out;
+  out.reserve(n);
+  Instant now;
+  for (std::size_t i = 0; i < n; ++i) {
+    const WheelState w{motion.W_D_m[i], motion.V_m_s[i]};
+    const ValveState before = now.valve;  // closed before the first sample
+    evaluate_into(m, before, motion.t_s[i], w, nullptr, with_angles, now);
+    check_finite(now.sample);
+    out.push_back(now.sample);
+  }
+  return out;
+}
+
+const CycleSample* first_cavitating_sample(const UnitModel& m, std::span<const CycleSample> samples) {
+  for (const CycleSample& s : samples) {
+    if (s.p_Pa < m.params.hydraulics.vapour_pressure_Pa) return &s;
+  }
+  return nullptr;
 }
 
 std::vector<StaticPoint> static_characteristic(const UnitModel& m, int points) {

@@ -64,6 +64,12 @@ std::span<const KeySpec> key_table();
 /// The spec of a key, or nullptr.
 const KeySpec* find_key(std::string_view key);
 
+/// Whether an SI value lies in a key's allowed range (NaN never does).
+bool in_allowed_range(const KeySpec& key, double value_si);
+
+/// The allowed range of a key as text, e.g. ">= 0.1 mm and <= 500 mm".
+std::string allowed_range_text(const KeySpec& key);
+
 /// A cross-check between keys, as listed in the configuration reference.
 struct CrossCheck {
   std::string_view keys;  ///< the keys involved, comma-separated
@@ -107,8 +113,10 @@ class Config {
   /// Merges a TOML file. @throws InputError (file:line:column) on a syntax error,
   /// an unknown section or key, or a value of the wrong TOML type.
   void merge_file(const std::string& path);
-  /// Merges TOML text; `origin` names it in messages.
-  void merge_toml(std::string_view text, std::string_view origin);
+  /// Merges TOML text; `origin` names it in messages. A relative path of a
+  /// text key (motion.file) is taken from `base_dir` when given (merge_file
+  /// passes the file's directory), else from the working directory.
+  void merge_toml(std::string_view text, std::string_view origin, std::string_view base_dir = {});
   /// Applies "section.key=value" (the value may be quoted). @throws InputError.
   void set(std::string_view assignment);
   /// Sets one key to a value given as text (a number or a quantity with unit).
