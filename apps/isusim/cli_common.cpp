@@ -103,13 +103,7 @@ void print_human(const nlohmann::ordered_json& summary, std::ostream& out, const
 int finish(const CommonOptions& o, std::string_view command, const StudyResult& r) {
   // Every text first: a table that cannot be written (a non-finite number)
   // fails the run before any file is touched.
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const auto& [stem, table] : r.tables) {
-    std::ostringstream csv;
-    table.write_csv(csv);
-    files.emplace_back(stem + ".csv", csv.str());
-  }
-  files.emplace_back(std::string(command) + ".json", r.summary.dump(2) + "\n");
+  const std::vector<std::pair<std::string, std::string>> files = result_files(command, r);
   std::vector<std::string> written;
   for (const auto& [name, text] : files) written.push_back(write_file(o.out_dir, name, text));
   const int status = finish_run();

@@ -22,7 +22,15 @@ std::string metric_column(const std::vector<MetricRef>& refs, std::size_t i) {
   return fmt::format("metric{}_{}.{}", i + 1, refs[i].study, refs[i].metric);
 }
 
+// The study, after checking that tolerance can use it with these options.
+const Study& checked(const Study& study, const config::Config& cfg, const ToleranceOptions& options) {
+  options.check();
+  check_study(study, cfg, Command::tolerance);
+  return study;
+}
+
 }  // namespace
+
 
 void ToleranceOptions::check() const {
   if (!(samples >= 2 && samples <= 10000000)) {
@@ -66,46 +74,83 @@ double tolerance_value(const Variable& v, double mean, double u) {
   return std::clamp(x, a, b);
 }
 
-ToleranceResult tolerance_study(const Study& study, const config::Config& cfg, const ToleranceOptions& options,
-                                const ProgressFn& progress) {
-  options.check();
-  check_study(study, cfg, Command::tolerance);
-  const std::vector<double> means = start_values(study, cfg, Command::tolerance);
-  const std::vector<MetricRef> refs = evaluated_metrics(study, Command::tolerance);
-  const Evaluator eval(study, cfg, refs);
-  const std::size_t k = study.variables.size();
-  const std::size_t n = options.samples;
-  const std::size_t m = refs.size();
-  const SaltelliDesign design = saltelli_design(k, n, options.sampling, options.seed);
-  const std::size_t blocks = design.blocks(options.sensitivity);
-  const std::size_t total = n * blocks;
+void ToleranceRows::append(const ToleranceRows& next) {
+  if (next.first != first + count) {
+    throw InputError(fmt::format("tolerance rows: rows from {} cannot follow rows {} to {}", next.first, first,
+                                 first + count));
+  }
+  values.insert(values.end(), next.values.begin(), next.values.end());
+  errors.insert(errors.end(), next.errors.begin(), next.errors.end());
+  count += next.count;
+}
 
-  // Every row of every block, by index: values[row * m + metric].
-  std::vector<double> values(total * m, std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> inputs(n * k);  // the variables of A (the sample table)
-  std::vector<std::string> errors(n);
-  std::vector<unsigned char> failed(total, 0);
-  const std::size_t report_every = std::max<std::size_t>(1, total / 1000);
+TolerancePlan::TolerancePlan(const Study& study, const config::Config& cfg, const ToleranceOptions& options)
+    : study_(checked(study, cfg, options)),
+      options_(options),
+      means_(start_values(study, cfg, Command::tolerance)),
+      refs_(evaluated_metrics(study, Command::tolerance)),
+      eval_(study, cfg, refs_),
+      design_(saltelli_design(study.variables.size(), options.samples, options.sampling, options.seed)),
+      n_(options.samples),
+      blocks_(design_.blocks(options.sensitivity)) {}
+
+std::vector<double> TolerancePlan::inputs(std::size_t row) const {
+  const std::size_t k = study_.variables.size();
+  std::vector<double> u(k);
+  design_.row(row / n_, row % n_, u);
+  std::vector<double> x(k);
+  for (std::size_t i = 0; i < k; ++i) x[i] = tolerance_value(study_.variables[i], means_[i], u[i]);
+  return x;
+}
+
+ToleranceRows TolerancePlan::evaluate(std::size_t first, std::size_t count, const ProgressFn& progress) const {
+  const std::size_t total = evaluations();
+  if (!(first <= total && count <= total - first)) {
+    throw InputError(fmt::format("tolerance rows {} to {}: the study has rows 0 to {}", first, first + count,
+                                 total - 1));
+  }
+  const std::size_t m = refs_.size();
+  ToleranceRows out;
+  out.first = first;
+  out.count = count;
+  out.values.assign(count * m, std::numeric_limits<double>::quiet_NaN());
+  out.errors.resize(count);
+  const std::size_t report_every = std::max<std::size_t>(1, count / 1000);
   parallel_for(
-      total, options.threads,
-      [&](std::size_t r) {
-        const std::size_t block = r / n;
-        const std::size_t j = r % n;
-        std::vector<double> u(k);
-        design.row(block, j, u);
-        std::vector<double> x(k);
-        for (std::size_t i = 0; i < k; ++i) x[i] = tolerance_value(study.variables[i], means[i], u[i]);
-        const MetricValues mv = eval(x);
-        std::copy(mv.values.begin(), mv.values.end(), values.begin() + static_cast<std::ptrdiff_t>(r * m));
-        failed[r] = mv.ok() ? 0 : 1;
-        if (block == 0) {
-          std::copy(x.begin(), x.end(), inputs.begin() + static_cast<std::ptrdiff_t>(j * k));
-          errors[j] = mv.error;
-        }
+      count, options_.threads,
+      [&](std::size_t i) {
+        const MetricValues mv = eval_(inputs(first + i));
+        std::copy(mv.values.begin(), mv.values.end(), out.values.begin() + static_cast<std::ptrdiff_t>(i * m));
+        out.errors[i] = mv.error;
       },
       [&](std::size_t done) {
-        if (progress && (done % report_every == 0 || done == total)) progress(done, total, "");
+        if (progress && (done % report_every == 0 || done == count)) progress(done, count, "");
       });
+  return out;
+}
+
+ToleranceResult tolerance_study(const Study& study, const config::Config& cfg, const ToleranceOptions& options,
+                                const ProgressFn& progress) {
+  const TolerancePlan plan(study, cfg, options);
+  return plan.assemble(plan.evaluate(0, plan.evaluations(), progress));
+}
+
+ToleranceResult TolerancePlan::assemble(const ToleranceRows& rows) const {
+  const Study& study = study_;
+  const ToleranceOptions& options = options_;
+  const std::vector<double>& means = means_;
+  const std::vector<MetricRef>& refs = refs_;
+  const std::size_t k = study.variables.size();
+  const std::size_t n = n_;
+  const std::size_t m = refs.size();
+  const std::size_t total = evaluations();
+  if (rows.first != 0 || rows.count != total || rows.values.size() != total * m || rows.errors.size() != total) {
+    throw InputError(fmt::format("tolerance: {} rows from row {} given, the study has {} rows", rows.count,
+                                 rows.first, total));
+  }
+  const std::vector<double>& values = rows.values;
+  std::vector<unsigned char> failed(total, 0);
+  for (std::size_t r = 0; r < total; ++r) failed[r] = rows.errors[r].empty() ? 0 : 1;
   std::size_t failures = 0;
   for (const unsigned char f : failed) failures += f;
 
@@ -230,13 +275,13 @@ ToleranceResult tolerance_study(const Study& study, const config::Config& cfg, c
   samples.reserve(n);
   for (std::size_t r = 0; r < n; ++r) {
     std::vector<Cell> row{static_cast<double>(r + 1)};
-    for (std::size_t i = 0; i < k; ++i) row.emplace_back(inputs[r * k + i]);
+    for (const double x : inputs(r)) row.emplace_back(x);
     for (std::size_t q = 0; q < m; ++q) {
       const double v = values[r * m + q];
       row.push_back(std::isfinite(v) ? Cell(v) : Cell(std::string()));
     }
     row.emplace_back(std::string(failed[r] ? "error" : "ok"));
-    row.emplace_back(errors[r]);
+    row.emplace_back(rows.errors[r]);
     samples.add_row(std::move(row));
   }
   out.result.tables["samples"] = std::move(samples);

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <fmt/format.h>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "isusim/unit/damper.h"
@@ -15,6 +16,17 @@
 #include "isusim/unit/valve_state.h"
 
 namespace isusim {
+
+std::vector<std::pair<std::string, std::string>> result_files(std::string_view command, const StudyResult& result) {
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& [stem, table] : result.tables) {
+    std::ostringstream csv;
+    table.write_csv(csv);
+    files.emplace_back(stem + ".csv", csv.str());
+  }
+  files.emplace_back(std::string(command) + ".json", result.summary.dump(2) + "\n");
+  return files;
+}
 namespace {
 
 using json = nlohmann::ordered_json;

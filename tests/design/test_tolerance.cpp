@@ -2,12 +2,15 @@
 // (the static wheel force at SP is the static load the charge is solved
 // from), whose mean and standard deviation are known in closed form; a
 // variable the metric does not depend on, whose indices are exactly zero;
-// results identical for any thread count; failed evaluations counted.
+// results identical for any thread count and for rows evaluated in pieces;
+// failed evaluations counted.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "isusim/core/error.h"
 #include "isusim/design/tolerance.h"
+#include "isusim/studies/studies.h"
 
 using namespace isusim;
 using namespace isusim::design;
@@ -89,6 +92,29 @@ TEST(ToleranceStudy, IdenticalForAnyThreadCount) {
     three.result.tables.at(stem).write_csv(b);
     EXPECT_EQ(a.str(), b.str()) << stem;
   }
+}
+
+// The distributed study evaluates the rows in chunks anywhere and assembles
+// them on the client: any split gives the files of the study run whole.
+TEST(ToleranceStudy, RowsEvaluatedInPiecesGiveTheSameFiles) {
+  const Study s = read(kLoadStudy);
+  ToleranceOptions o;
+  o.samples = 60;
+  o.bootstrap = 20;
+  const config::Config cfg = study_config(s, config::Config::defaults());
+  const TolerancePlan plan(s, cfg, o);
+  ASSERT_EQ(plan.evaluations(), 60U * 4U);  // n (k + 2), k = 2
+  ToleranceRows rows;
+  for (const std::size_t piece : {1U, 99U, 0U, 140U}) rows.append(plan.evaluate(rows.count, piece));
+  EXPECT_EQ(result_files("tolerance", plan.assemble(rows).result),
+            result_files("tolerance", tolerance_study(s, cfg, o).result));
+  // Rows out of order, or not all of them, are refused.
+  ToleranceRows gap;
+  EXPECT_THROW(gap.append(plan.evaluate(1, 5)), InputError);
+  ToleranceRows part;
+  part.append(plan.evaluate(0, 10));
+  EXPECT_THROW((void)plan.assemble(part), InputError);
+  EXPECT_THROW((void)plan.evaluate(200, 41), InputError);
 }
 
 TEST(ToleranceStudy, NormalValuesAreQuantilesTruncatedToTheBounds) {

@@ -9,6 +9,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "isusim/config/config.h"
 #include "isusim/design/evaluate.h"
@@ -39,6 +41,49 @@ struct ToleranceResult {
   StudyResult result;  ///< summary (tolerance.json); tables "samples", "histograms", "sensitivity"
   std::size_t evaluations = 0;
   std::size_t failed_evaluations = 0;
+};
+
+/// The evaluations of rows [first, first + count) of a tolerance study (rows
+/// are numbered block by block: A, B, then A_B^(i) for each variable).
+struct ToleranceRows {
+  std::size_t first = 0;
+  std::size_t count = 0;
+  std::vector<double> values;       ///< count x metrics, row-major; NaN where a study failed
+  std::vector<std::string> errors;  ///< count; empty where every study ran
+  /// Appends the rows that follow these. @throws InputError if `next` does not start at first + count.
+  void append(const ToleranceRows& next);
+};
+
+/// A tolerance study in its two parts, so that its evaluations can run
+/// anywhere (isusim.distributed runs them on a cluster): the rows, each a pure
+/// function of its index, and the result assembled from all of them.
+/// tolerance_study() is evaluate(0, evaluations()) then assemble().
+class TolerancePlan {
+ public:
+  /// @throws InputError on bad options or a study tolerance cannot use.
+  TolerancePlan(const Study& study, const config::Config& cfg, const ToleranceOptions& options);
+
+  std::size_t evaluations() const { return n_ * blocks_; }  ///< n (k + 2), or n without sensitivity
+  std::size_t metric_count() const { return refs_.size(); }
+
+  /// Rows [first, first + count) on options.threads threads. Progress per evaluation.
+  /// @throws InputError if the range is not within evaluations().
+  ToleranceRows evaluate(std::size_t first, std::size_t count, const ProgressFn& progress = {}) const;
+
+  /// The result from every row. @throws InputError unless `rows` holds rows 0 to evaluations() - 1.
+  ToleranceResult assemble(const ToleranceRows& rows) const;
+
+ private:
+  std::vector<double> inputs(std::size_t row) const;  // the variables' values of a row
+
+  Study study_;
+  ToleranceOptions options_;
+  std::vector<double> means_;
+  std::vector<MetricRef> refs_;
+  Evaluator eval_;
+  SaltelliDesign design_;
+  std::size_t n_ = 0;
+  std::size_t blocks_ = 0;
 };
 
 /// Runs the tolerance study on its configuration `cfg` (study_config).

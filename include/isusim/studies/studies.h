@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "isusim/config/config.h"
@@ -21,6 +23,12 @@ struct StudyResult {
   nlohmann::ordered_json summary;
   std::map<std::string, Table> tables;  ///< file stem -> table ("spring", "damper", "cycle", "events", ...)
 };
+
+/// The files of a result, as the command `command` writes them into its folder:
+/// each table as <stem>.csv, then the summary as <command>.json (indented, a
+/// final newline). Shared by the command line and isusim.distributed, whose
+/// files are byte for byte the same. @throws NumericalError as Table::write_csv.
+std::vector<std::pair<std::string, std::string>> result_files(std::string_view command, const StudyResult& result);
 
 /// The disc-spring stack: characteristic from free to flat (`points` rows),
 /// pre-load, flat force, stresses; with `at_deflection_m`, one spring evaluated there.
