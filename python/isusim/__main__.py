@@ -2,8 +2,8 @@
 paper's studies), ``python3 -m isusim plot DIR`` (the figures of a run of
 ``isusim``; what ``isusim ... --plot`` runs), ``python3 -m isusim motions
 --out DIR`` (the bump and random-road motion files, python/isusim/road.py) and
-``python3 -m isusim sweep ... --scheduler tcp://HOST:8786|local:N`` (``isusim sweep``
-on a Dask cluster, docs/distributed.md)."""
+``python3 -m isusim sweep|tolerance ... --scheduler tcp://HOST:8786|local:N``
+(``isusim sweep`` and ``isusim tolerance`` on a Dask cluster, docs/distributed.md)."""
 
 from __future__ import annotations
 
@@ -29,12 +29,15 @@ def main(argv=None) -> int:
     from isusim import distributed
 
     distributed.add_sweep_parser(sub)
+    distributed.add_tolerance_parser(sub)
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     if args.command == "plot":
         return _plot(args.dir)
     if args.command == "sweep":
         return distributed.run_sweep_command(args, argv)
+    if args.command == "tolerance":
+        return distributed.run_tolerance_command(args, argv)
     if args.command == "motions":
         from isusim import road
 

@@ -35,6 +35,7 @@ import math
 import os
 import queue
 import signal
+import struct
 import sys
 import threading
 import time
@@ -46,10 +47,13 @@ from typing import Callable, Iterator, Mapping, Optional, Sequence, Union
 from . import _isusim
 from ._isusim import InputError, NumericalError, OutputError
 
-__all__ = ["ClusterError", "Interrupted", "StudyRun", "cluster", "sweep", "DEFAULT_CHUNK_SIZE"]
+__all__ = ["ClusterError", "Interrupted", "StudyRun", "cluster", "sweep", "tolerance", "DEFAULT_CHUNK_SIZE",
+           "DEFAULT_TOLERANCE_CHUNK_SIZE"]
 
-#: Cases per chunk unless chunk_size is given (docs/distributed.md, "Chunk size").
+#: Cases (sweep) and evaluations (tolerance) per chunk unless chunk_size is given
+#: (docs/distributed.md, "Chunk size").
 DEFAULT_CHUNK_SIZE = 500
+DEFAULT_TOLERANCE_CHUNK_SIZE = 500
 #: Seconds to reach a scheduler, and to wait for a worker's answer to the preflight.
 CONNECT_TIMEOUT_S = 10.0
 PREFLIGHT_TIMEOUT_S = 60.0
@@ -442,6 +446,7 @@ class _Names:
 
 _CLI_NAMES = _Names("--vary", "--resume", "--out", "--scheduler")
 _API_NAMES = _Names("sweep(vary=...)", "sweep(resume=True)", "sweep(out=...)", "sweep(client=...)")
+_API_TOLERANCE_NAMES = _Names("", "tolerance(resume=True)", "tolerance(out=...)", "tolerance(client=...)")
 
 
 def sweep(config=None, vary: Union[Mapping[str, object], Sequence] = (), client=None, out="out",
@@ -490,14 +495,14 @@ def _digest(*parts) -> str:
     return hashlib.sha256(json.dumps(parts, separators=(",", ":")).encode()).hexdigest()[:20]
 
 
-def _chunk_size(requested: Optional[int], remaining: int, threads: int) -> int:
+def _chunk_size(requested: Optional[int], remaining: int, threads: int, default: int = DEFAULT_CHUNK_SIZE) -> int:
     if requested is not None:
         if isinstance(requested, bool) or not isinstance(requested, int) or not 1 <= requested <= 10_000_000:
             raise InputError(f"chunk size = {requested!r}: must be a whole number of cases from 1 to 10000000")
         return requested
     # Enough chunks that every worker thread gets a few (a study ends with the
     # slowest chunk), never more cases per chunk than the default.
-    return max(1, min(DEFAULT_CHUNK_SIZE, math.ceil(remaining / (4 * threads))))
+    return max(1, min(default, math.ceil(remaining / (4 * threads))))
 
 
 @dataclass
@@ -727,7 +732,316 @@ def _vary_of(key: str, vary: list) -> str:
 
 
 # ---------------------------------------------------------------------------
-# The command line: python3 -m isusim sweep ... --scheduler ...
+# The tolerance study
+
+
+# The plans a worker has built, by digest: the study parsed and checked once per worker.
+_WORKER_PLANS: dict = {}
+
+
+def _tolerance_chunk(digest: str, version: str, source: dict, values: list, options: dict, first: int, count: int):
+    """The task of one chunk (runs in a worker): the evaluations of rows
+    [first, first + count) as (doubles, errors, failed count)."""
+    if _isusim.version() != version:
+        raise ClusterError(f"{_this_worker()}: has isusim {_isusim.version()}, the study's client {version}")
+    plan = _WORKER_PLANS.get(digest)
+    if plan is None:
+        plan = _tolerance_plan(source, _isusim._Config.from_values([tuple(v) for v in values]), options)
+        if len(_WORKER_PLANS) >= 8:
+            _WORKER_PLANS.clear()
+        _WORKER_PLANS[digest] = plan
+    return plan.chunk(first, count)
+
+
+def _tolerance_plan(source: dict, native_cfg, options: dict):
+    return _isusim._TolerancePlan(source["text"], source["is_json"], source["origin"], source["base_dir"], native_cfg,
+                                  options["samples"], options["seed"], options["sampling"], options["sensitivity"],
+                                  options["bootstrap"], options["confidence"], options["bins"])
+
+
+_TOLERANCE_OPTIONS = ("samples", "seed", "sampling", "sensitivity", "bootstrap", "confidence", "bins")
+#: Where a stopped tolerance study keeps the evaluations done, for --resume.
+_TOLERANCE_PARTIAL = "tolerance-evaluations.partial.csv"
+
+
+@dataclass
+class _ToleranceStudy:
+    """A tolerance study checked before any cluster or file: the plan (on the
+    client, which gathers the rows), what the workers rebuild it from, and what
+    an earlier run gathered (resume)."""
+
+    plan: object
+    source: dict
+    values: list
+    options: dict
+    config_toml: str
+    out: str
+    names: "_Names"
+    command_line: list
+    earlier: Optional[dict] = None
+
+    @property
+    def start(self) -> int:
+        return self.earlier["written"] if self.earlier else 0
+
+
+def _study_source(study, base_dir: Optional[str], what: str) -> dict:
+    """The study as text the workers parse to the same study: a file's TOML, or a dict's JSON."""
+    if isinstance(study, Mapping):
+        from .design import _json_default
+
+        return {"text": json.dumps(study, default=_json_default), "is_json": True, "origin": "study",
+                "base_dir": os.fspath(base_dir or ".")}
+    if isinstance(study, (str, os.PathLike)):
+        path = os.fspath(study)
+        try:
+            with open(path, encoding="utf-8") as f:
+                text = f.read()
+        except OSError as e:
+            raise InputError(f"{path}: cannot open the study file ({e.strerror or e})") from None
+        except UnicodeDecodeError as e:
+            raise InputError(f"{path}: the study file is not UTF-8 text ({e})") from None
+        return {"text": text, "is_json": False, "origin": path, "base_dir": os.path.dirname(path) or "."}
+    raise TypeError(f"{what}: expected a dict or the path of a study TOML file, got {type(study).__name__}")
+
+
+def _prepare_tolerance(base_cfg, source: dict, options: dict, out: str, resume: bool, names: "_Names",
+                       command_line: list) -> _ToleranceStudy:
+    # The configuration the study is evaluated on (its config files and [set] over base_cfg), as values the
+    # workers rebuild it from: they need neither the files nor this machine's paths.
+    resolved = _isusim._study_config(source["text"] if source["is_json"] else source["origin"], not source["is_json"],
+                                     source["base_dir"], base_cfg)
+    plan = _tolerance_plan(source, resolved, options)  # bad input before any work or file
+    if not out:
+        raise InputError(f"{names.out} \"\": name an output folder, e.g. {names.out} out")
+    study = _ToleranceStudy(plan, source, [list(v) for v in resolved.values()], dict(options), base_cfg.to_toml(),
+                            out, names, command_line)
+    if resume:
+        study.earlier = _tolerance_resume_point(study)
+        if study.earlier["written"]:
+            plan.add(0, study.earlier["values"], study.earlier["errors"])
+    return study
+
+
+def _tolerance_entry(study: _ToleranceStudy, written: int, size: int, scheduler_text: str) -> dict:
+    entry = {"kind": "tolerance", "evaluations": study.plan.evaluations, "evaluations_written": written,
+             "chunk_size": size, "scheduler": scheduler_text, "options": study.options, "study": study.source,
+             "values": study.values}
+    if study.earlier:
+        entry["resumed_at_evaluation"] = study.start
+    return entry
+
+
+def _tolerance_resume_point(study: _ToleranceStudy) -> dict:
+    """What an earlier run in study.out gathered, after checking that it is this study:
+    {written, values (bytes), errors}."""
+    names, out = study.names, study.out
+    manifest_path = os.path.join(out, "manifest.json")
+    try:
+        with open(manifest_path, encoding="utf-8") as f:
+            m = json.load(f)
+    except FileNotFoundError:
+        raise InputError(f"{names.resume}: {manifest_path} does not exist: there is no earlier study in {out} to "
+                         "resume (run without it to start one)") from None
+    except (OSError, ValueError) as e:
+        raise InputError(f"{names.resume}: cannot read {manifest_path}: {e}") from None
+    entry = m.get("study") if isinstance(m, dict) else None
+    if not isinstance(entry, dict) or entry.get("kind") != "tolerance":
+        what = f"`isusim {m.get('command')}`" if isinstance(m, dict) and m.get("command") else "another program"
+        raise InputError(f"{names.resume}: {out} holds the files of {what}, not of a distributed tolerance study "
+                         "(python3 -m isusim tolerance --scheduler ...): nothing to resume")
+    if m.get("isusim_version") != _isusim.version():
+        raise InputError(f"{names.resume}: {out} was written by isusim {m.get('isusim_version')}, this is "
+                         f"{_isusim.version()}: its evaluations may differ; start the study again")
+    if entry.get("study") != study.source:
+        raise InputError(f"{names.resume}: {out} holds another study than {study.source['origin']} (its text "
+                         "differs); resume with the same study, or start it in another folder")
+    if entry.get("values") != study.values:
+        raise InputError(f"{names.resume}: {out} holds a study of another configuration: "
+                         f"{_config_difference(m.get('configuration', ''), study.config_toml)}; resume with the "
+                         "same configuration (-c files, --set values and the study's config files), or start the "
+                         "study in another folder")
+    if entry.get("options") != study.options:
+        then = entry.get("options") if isinstance(entry.get("options"), dict) else {}
+        diffs = [f"{k} = {then.get(k)!r} there, {study.options[k]!r} now" for k in _TOLERANCE_OPTIONS
+                 if then.get(k) != study.options[k]]
+        raise InputError(f"{names.resume}: {out} holds a study with other options: {'; '.join(diffs)}")
+    written = entry.get("evaluations_written", 0)
+    total = study.plan.evaluations
+    if not isinstance(written, int) or not 0 <= written <= total:
+        raise InputError(f"{names.resume}: {manifest_path}: evaluations_written = {written!r} is not a number of "
+                         f"evaluations of this study (0 to {total})")
+    state = {"written": written, "values": b"", "errors": []}
+    if written:
+        state.update(_read_evaluations(os.path.join(out, _TOLERANCE_PARTIAL), written, names))
+    return state
+
+
+def _evaluation_lines(first: int, values: bytes, errors: list) -> str:
+    """Rows of the partial file: row, error, then the metrics' values exactly (hexadecimal floats)."""
+    count = len(errors)
+    per_row = len(values) // 8 // count if count else 0
+    numbers = struct.unpack(f"={count * per_row}d", values)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    for i, error in enumerate(errors):
+        w.writerow([first + i, error] + [x.hex() for x in numbers[i * per_row:(i + 1) * per_row]])
+    return buf.getvalue()
+
+
+def _read_evaluations(path: str, written: int, names: "_Names") -> dict:
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        raise InputError(f"{names.resume}: cannot read {path}, which should hold {written} evaluations: "
+                         f"{e.strerror or e}") from None
+    if len(rows) != written or any(len(r) < 2 or r[0] != str(i) for i, r in enumerate(rows)):
+        raise InputError(f"{names.resume}: {path} holds {len(rows)} evaluations where the manifest records "
+                         f"{written} in order: start the study again")
+    try:
+        numbers = [float.fromhex(x) for r in rows for x in r[2:]]
+    except ValueError as e:
+        raise InputError(f"{names.resume}: {path}: not a file of evaluations ({e}): start the study again") from None
+    return {"values": struct.pack(f"={len(numbers)}d", *numbers), "errors": [r[1] for r in rows]}
+
+
+def tolerance(study, config=None, client=None, out="out", *, samples: int = 1000, seed: int = 1,
+              sampling: str = "sobol", sensitivity: bool = True, bootstrap: int = 500, confidence: float = 0.95,
+              bins: int = 40, chunk_size: Optional[int] = None, resume: bool = False, progress=True,
+              base_dir: Optional[str] = None) -> StudyRun:
+    """The tolerance study on a Dask cluster (`python3 -m isusim tolerance STUDY --scheduler ...`).
+
+    `study` and the options as in isusim.tolerance (a study TOML file or a
+    dict); `client` a distributed.Client or an address ("tcp://HOST:8786",
+    "local:N"). The evaluations run in the workers in chunks of consecutive
+    rows; the client gathers them in order and writes the files of `isusim
+    tolerance` into `out` (tolerance.json, samples.csv, histograms.csv,
+    sensitivity.csv byte for byte those of a local run, and manifest.json).
+    `resume`: continue the study stopped in `out`, skipping the evaluations
+    done. `progress` as in sweep().
+
+    Returns a StudyRun (summary: what tolerance.json holds; exit_status 4 if
+    some evaluations failed: their rows in samples.csv say why).
+    """
+    from . import _native
+
+    if client is None:
+        raise ValueError("tolerance(client=...): give a distributed.Client or an address (\"tcp://HOST:8786\", "
+                         "\"local:N\")")
+    _chunk_size(chunk_size, 1, 1, DEFAULT_TOLERANCE_CHUNK_SIZE)  # checked before any work
+    source = _study_source(study, base_dir, "tolerance(study=...)")
+    options = {"samples": int(samples), "seed": int(seed), "sampling": str(sampling),
+               "sensitivity": bool(sensitivity), "bootstrap": int(bootstrap), "confidence": float(confidence),
+               "bins": int(bins)}
+    prepared = _prepare_tolerance(_native(config), source, options, os.fspath(out), resume, _API_TOLERANCE_NAMES,
+                                  [sys.executable] + list(sys.argv))
+    if isinstance(client, str):
+        with cluster(client, option="tolerance(client=...)") as c:
+            return _run_tolerance(prepared, c, chunk_size, progress, client)
+    return _run_tolerance(prepared, client, chunk_size, progress, str(client.scheduler.address))
+
+
+def _run_tolerance(study: _ToleranceStudy, client, chunk_size, progress, scheduler_text: str,
+                   on_open: Callable = None) -> StudyRun:
+    infos = preflight(client)
+    workers = _workers(client)
+    threads = sum(int(workers.get(a, {}).get("nthreads", 1)) for a in infos) or 1
+    total, start = study.plan.evaluations, study.start
+    size = _chunk_size(chunk_size, total - start, threads, DEFAULT_TOLERANCE_CHUNK_SIZE)
+    chunks = [(first, min(size, total - first)) for first in range(start, total, size)]
+    if on_open is not None:
+        on_open()
+    folder = _isusim._RunFolder(study.out, "tolerance", study.command_line, _isusim.now_utc(), study.config_toml,
+                                _isusim.input_files(study.command_line[1:]), study.names.out)
+    try:
+        return _write_tolerance(folder, study, client, chunks, size, scheduler_text, progress)
+    except Interrupted:
+        raise
+    except BaseException as e:
+        status = 2 if isinstance(e, (InputError, ClusterError)) else 3 if isinstance(e, OutputError) else 1
+        folder.fail(status, str(e))
+        raise
+
+
+def _write_tolerance(folder, study: _ToleranceStudy, client, chunks: list, size: int, scheduler_text: str,
+                     progress) -> StudyRun:
+    total, start = study.plan.evaluations, study.start
+    version = _isusim.version()
+    digest = _digest(version, study.source, study.values, study.options)
+    # The evaluations gathered, kept as a file only if the study stops before the end (for resume).
+    partial = folder.stream(_TOLERANCE_PARTIAL)
+    if study.earlier and study.earlier["written"]:
+        partial.write(_evaluation_lines(0, study.earlier["values"], study.earlier["errors"]))
+    written = start
+
+    def submit(i):
+        first, count = chunks[i]
+        return client.submit(_tolerance_chunk, digest, version, study.source, study.values, study.options, first,
+                             count, key=f"isusim-tolerance-{digest}-{first}-{count}", pure=True)
+
+    folder.set_entry("study", json.dumps(_tolerance_entry(study, written, size, scheduler_text)))
+    show = _Progress("evaluations", total, start, progress)
+    stopped = 0
+    with _GracefulStop(client) as stop:
+        try:
+            results = _ordered_results(client, len(chunks), submit, _Window(client), stop,
+                                       lambda i: show.chunk_done(*chunks[i], i, len(chunks), written))
+            for i, (values, errors, _failed) in results:
+                first = chunks[i][0]
+                study.plan.add(first, values, errors)
+                partial.write(_evaluation_lines(first, values, errors))
+                written += chunks[i][1]
+        except Interrupted as e:
+            stopped = e.signal
+        finally:
+            show.end()
+    if stopped:
+        path = partial.commit()
+        folder.set_entry("study", json.dumps(_tolerance_entry(study, written, size, scheduler_text)))
+        summary = {"evaluations": total, "done": written, "scheduler": scheduler_text,
+                   "interrupted_by": _isusim.signal_name(stopped), "file": path}
+        folder.finish(128 + stopped, True)
+        run = StudyRun(summary, 128 + stopped, [path])
+        e = Interrupted(stopped, f"interrupted by {_isusim.signal_name(stopped)} after {written} of {total} "
+                                 f"evaluations; {path} holds those done")
+        e.run = run
+        raise e
+    del partial  # not committed: no such file in the folder
+    files, summary_text, failed = study.plan.files()
+    paths = [folder.write_file(name, text) for name, text in files]
+    folder.set_entry("study", json.dumps(_tolerance_entry(study, written, size, scheduler_text)))
+    status = 4 if failed else 0
+    folder.finish(status, False)
+    summary = json.loads(summary_text)
+    return StudyRun(summary, status, paths, [])
+
+
+# ---------------------------------------------------------------------------
+# The command line: python3 -m isusim sweep|tolerance ... --scheduler ...
+
+
+def _add_config_options(p) -> None:
+    p.add_argument("-c", "--config", action="append", default=[], metavar="FILE",
+                   help="TOML configuration file, merged in order over the built-in one (repeatable)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override one key: --set damper.orifice_diameter=\"4.5 mm\" (repeatable; a bare number is SI)")
+    p.add_argument("-o", "--out", default="out", metavar="DIR", help="folder for the files and OUT/manifest.json "
+                                                                     "(default: out)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object on stdout")
+    p.add_argument("--plot", action="store_true", help="draw the figures of this run into OUT as PNG")
+
+
+def _add_cluster_options(p, what: str, default_chunk: int) -> None:
+    p.add_argument("--scheduler", required=True, metavar="tcp://HOST:8786|local:N",
+                   help="a running Dask scheduler, or local:N to start N worker processes on this machine")
+    p.add_argument("--chunk-size", type=int, default=None, metavar="N",
+                   help=f"{what} per task (default {default_chunk}, fewer if that leaves workers idle)")
+    p.add_argument("--resume", action="store_true",
+                   help=f"continue the study in OUT (stopped by a signal), skipping the {what} done; refuses "
+                        "another study, configuration or options")
+    p.add_argument("--timeout", type=float, default=CONNECT_TIMEOUT_S, metavar="SECONDS",
+                   help=f"to reach the scheduler (default {CONNECT_TIMEOUT_S:g})")
 
 
 def add_sweep_parser(sub) -> None:
@@ -743,23 +1057,8 @@ def add_sweep_parser(sub) -> None:
     p.add_argument("--vary", action="append", required=True, metavar="KEY=FROM:TO:COUNT|KEY=V1,V2,...",
                    help="a key and its values, e.g. --vary damper.orifice_diameter=\"3 mm:6 mm:13\" "
                         "(repeatable: one axis each; the last varies fastest)")
-    p.add_argument("-c", "--config", action="append", default=[], metavar="FILE",
-                   help="TOML configuration file, merged in order over the built-in one (repeatable)")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override one key: --set damper.orifice_diameter=\"4.5 mm\" (repeatable; a bare number is SI)")
-    p.add_argument("-o", "--out", default="out", metavar="DIR", help="folder for the files and OUT/manifest.json "
-                                                                     "(default: out)")
-    p.add_argument("--json", action="store_true", help="print the summary as one JSON object on stdout")
-    p.add_argument("--plot", action="store_true", help="draw the figures of this run into OUT as PNG")
-    p.add_argument("--scheduler", required=True, metavar="tcp://HOST:8786|local:N",
-                   help="a running Dask scheduler, or local:N to start N worker processes on this machine")
-    p.add_argument("--chunk-size", type=int, default=None, metavar="N",
-                   help=f"cases per task (default {DEFAULT_CHUNK_SIZE}, fewer if that leaves workers idle)")
-    p.add_argument("--resume", action="store_true",
-                   help="continue the study in OUT (stopped by a signal), skipping the cases written; refuses "
-                        "another configuration or other axes")
-    p.add_argument("--timeout", type=float, default=CONNECT_TIMEOUT_S, metavar="SECONDS",
-                   help=f"to reach the scheduler (default {CONNECT_TIMEOUT_S:g})")
+    _add_config_options(p)
+    _add_cluster_options(p, "cases", DEFAULT_CHUNK_SIZE)
 
 
 def _print_summary(summary: dict, files: list, as_json: bool) -> None:
@@ -773,53 +1072,128 @@ def _print_summary(summary: dict, files: list, as_json: bool) -> None:
     sys.stdout.flush()
 
 
-def run_sweep_command(args, argv: Sequence[str]) -> int:
-    """`python3 -m isusim sweep`: the exit status of the command line."""
-    command_line = [sys.executable, "-m", "isusim"] + list(argv)
-    opened = {"folder": False}
+def _cli_config(args):
+    """The configuration of -c and --set, after the checks of the cluster options (bad input: exit 2)."""
+    if not (args.timeout > 0 and math.isfinite(args.timeout)):
+        raise InputError(f"--timeout = {args.timeout:g}: must be a number of seconds > 0")
+    if args.chunk_size is not None and not 1 <= args.chunk_size <= 10_000_000:
+        raise InputError(f"--chunk-size = {args.chunk_size}: must be from 1 to 10000000")
+    cfg = _isusim._Config.defaults()
+    for path in args.config:
+        cfg.merge_file(path)
+    for assignment in args.set:
+        cfg.set_assignment(assignment)
+    return cfg
+
+
+def _run_command(args, run: Callable, opened: dict):
+    """(exit status, None) if run() failed or was interrupted (said on stderr), else (0, its StudyRun)."""
     try:
-        if not (args.timeout > 0 and math.isfinite(args.timeout)):
-            raise InputError(f"--timeout = {args.timeout:g}: must be a number of seconds > 0")
-        if args.chunk_size is not None and not 1 <= args.chunk_size <= 10_000_000:
-            raise InputError(f"--chunk-size = {args.chunk_size}: must be from 1 to 10000000 cases")
-        cfg = _isusim._Config.defaults()
-        for path in args.config:
-            cfg.merge_file(path)
-        for assignment in args.set:
-            cfg.set_assignment(assignment)
-        # Bad input, and a folder that cannot be resumed, before the cluster (exit 2).
-        study = _prepare_sweep(cfg, list(args.vary), "--vary", args.out, args.resume, _CLI_NAMES, command_line)
-        with cluster(args.scheduler, timeout=args.timeout, option="--scheduler") as client:
-            run = _run_sweep(study, client, args.chunk_size, True, args.scheduler,
-                             on_open=lambda: opened.update(folder=True))
+        return 0, run()
     except Interrupted as e:
         if getattr(e, "run", None) is not None:
             _print_summary(e.run.summary, e.run.files, args.json)
         print(f"isusim: {e}" + ("; continue with --resume" if opened["folder"] else ""), file=sys.stderr)
-        return 128 + e.signal
+        return 128 + e.signal, None
     except (InputError, ClusterError) as e:
         print(f"isusim: error: {e}", file=sys.stderr)
-        return 2
+        return 2, None
     except OutputError as e:
         print(f"isusim: error: {e}", file=sys.stderr)
-        return 3
+        return 3, None
     except NumericalError as e:
         print(f"isusim: numerical failure: {e}", file=sys.stderr)
-        return 1
+        return 1, None
     except Exception as e:  # noqa: BLE001 - a worker's failure, the cluster's, ours: said, exit 1
         print(f"isusim: internal error: {type(e).__name__}: {e}", file=sys.stderr)
-        return 1
-    _print_summary(run.summary, run.files, args.json)
-    if run.summary["failed"]:
-        path = run.summary["file"]
-        print(f"isusim: {run.summary['failed']} of {run.summary['done']} cases failed (status = error in {path}); "
-              f"the first {len(run.failures)}:", file=sys.stderr)
-        for index, reason in run.failures:
-            print(f"  case {index}: {reason}", file=sys.stderr)
+        return 1, None
+
+
+def _plot_after(args, status: int) -> int:
     if args.plot:
         from . import __main__ as cli
 
-        status = cli._plot(args.out)
-        if status:
-            return status
-    return run.exit_status
+        plot_status = cli._plot(args.out)
+        if plot_status:
+            return plot_status
+    return status
+
+
+def run_sweep_command(args, argv: Sequence[str]) -> int:
+    """`python3 -m isusim sweep`: the exit status of the command line."""
+    command_line = [sys.executable, "-m", "isusim"] + list(argv)
+    opened = {"folder": False}
+
+    def run():
+        cfg = _cli_config(args)
+        # Bad input, and a folder that cannot be resumed, before the cluster (exit 2).
+        study = _prepare_sweep(cfg, list(args.vary), "--vary", args.out, args.resume, _CLI_NAMES, command_line)
+        with cluster(args.scheduler, timeout=args.timeout, option="--scheduler") as client:
+            return _run_sweep(study, client, args.chunk_size, True, args.scheduler,
+                              on_open=lambda: opened.update(folder=True))
+
+    status, run_ = _run_command(args, run, opened)
+    if run_ is None:
+        return status
+    _print_summary(run_.summary, run_.files, args.json)
+    if run_.summary["failed"]:
+        path = run_.summary["file"]
+        print(f"isusim: {run_.summary['failed']} of {run_.summary['done']} cases failed (status = error in {path}); "
+              f"the first {len(run_.failures)}:", file=sys.stderr)
+        for index, reason in run_.failures:
+            print(f"  case {index}: {reason}", file=sys.stderr)
+    return _plot_after(args, run_.exit_status)
+
+
+def add_tolerance_parser(sub) -> None:
+    """The `tolerance` subcommand of `python3 -m isusim`: the options of `isusim tolerance`
+    (but --threads) and those of the cluster."""
+    p = sub.add_parser("tolerance", help="isusim tolerance on a Dask cluster (docs/distributed.md)",
+                       description="The metrics' distribution and Sobol' indices under the variables' tolerances, "
+                                   "evaluated on a Dask cluster; the files of `isusim tolerance` (byte for byte the "
+                                   "same). Exit status: 0 ok; 1 numerical or internal failure; 2 bad input, a "
+                                   "scheduler that cannot be reached or a worker that cannot run isusim; 3 an output "
+                                   "file could not be written; 4 some evaluations failed (their rows say why); 128+N "
+                                   "interrupted by signal N (continue with --resume).")
+    p.add_argument("study", metavar="STUDY", help="design study (TOML, docs/design.md)")
+    _add_config_options(p)
+    p.add_argument("--samples", type=int, default=1000, help="samples n (the sensitivity indices cost n (k + 2) "
+                                                             "evaluations; default 1000)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the sampling and the bootstrap (default 1)")
+    p.add_argument("--sampling", default="sobol", help="sobol or lhs (Latin hypercube; default sobol)")
+    p.add_argument("--no-sensitivity", action="store_true", help="only the distribution (n evaluations)")
+    p.add_argument("--bootstrap", type=int, default=500, help="bootstrap resamples of the indices' intervals "
+                                                              "(default 500)")
+    p.add_argument("--confidence", type=float, default=0.95, help="probability of those intervals (default 0.95)")
+    p.add_argument("--bins", type=int, default=40, help="histogram bins per metric (default 40)")
+    _add_cluster_options(p, "evaluations", DEFAULT_TOLERANCE_CHUNK_SIZE)
+
+
+def run_tolerance_command(args, argv: Sequence[str]) -> int:
+    """`python3 -m isusim tolerance`: the exit status of the command line."""
+    command_line = [sys.executable, "-m", "isusim"] + list(argv)
+    opened = {"folder": False}
+
+    def run():
+        cfg = _cli_config(args)
+        if not 0 <= args.seed < 2 ** 64:
+            raise InputError(f"--seed = {args.seed}: must be from 0 to {2 ** 64 - 1}")
+        if args.samples < 0:
+            raise InputError(f"--samples = {args.samples}: must be from 2 to 10000000")
+        options = {"samples": args.samples, "seed": args.seed, "sampling": args.sampling,
+                   "sensitivity": not args.no_sensitivity, "bootstrap": args.bootstrap,
+                   "confidence": args.confidence, "bins": args.bins}
+        study = _prepare_tolerance(cfg, _study_source(args.study, None, "STUDY"), options, args.out, args.resume,
+                                   _CLI_NAMES, command_line)
+        with cluster(args.scheduler, timeout=args.timeout, option="--scheduler") as client:
+            return _run_tolerance(study, client, args.chunk_size, True, args.scheduler,
+                                  on_open=lambda: opened.update(folder=True))
+
+    status, run_ = _run_command(args, run, opened)
+    if run_ is None:
+        return status
+    _print_summary(run_.summary, run_.files, args.json)
+    if run_.exit_status == 4:
+        print(f"isusim tolerance: {run_.summary['failed_evaluations']} evaluation(s) failed (their rows say why); "
+              "exit status 4", file=sys.stderr)
+    return _plot_after(args, run_.exit_status)

@@ -2,6 +2,8 @@
 // tolerance and fit of a design study, and synthetic rig loops. A study
 // crosses as the path of its TOML file or as JSON text (the dicts of
 // isusim.design); results as (summary JSON text, tables[, TOML text]).
+#include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -12,6 +14,7 @@
 #include "isusim/design/loops.h"
 #include "isusim/design/optimize.h"
 #include "isusim/design/tolerance.h"
+#include "isusim/studies/studies.h"
 
 namespace isusim::python {
 namespace {
@@ -40,6 +43,27 @@ Loaded load(const std::string& study, bool is_file, const std::string& base_dir,
   }
   l.config = design::study_config(l.study, base);
   return l;
+}
+
+// The distributed tolerance study (isusim.distributed): the plan, rebuilt in
+// each worker from the study's text and the resolved configuration, and on the
+// client the rows gathered in order until the result's files are assembled.
+struct TolerancePlanHandle {
+  design::TolerancePlan plan;
+  design::ToleranceRows rows;
+};
+
+design::ToleranceOptions tolerance_options(std::size_t samples, std::uint64_t seed, const std::string& sampling,
+                                           bool sensitivity, int bootstrap, double confidence, int bins) {
+  design::ToleranceOptions o;
+  o.samples = samples;
+  o.seed = seed;
+  o.sampling = design::parse_sampling(sampling, "sampling");
+  o.sensitivity = sensitivity;
+  o.bootstrap = bootstrap;
+  o.confidence = confidence;
+  o.bins = bins;
+  return o;
 }
 
 int thread_count(std::optional<int> threads) {
@@ -80,14 +104,8 @@ void bind_design(py::module_& m) {
            std::size_t samples, std::uint64_t seed, const std::string& sampling, bool sensitivity, int bootstrap,
            double confidence, int bins, std::optional<int> threads) {
           const Loaded l = load(study, is_file, base_dir, base);
-          design::ToleranceOptions o;
-          o.samples = samples;
-          o.seed = seed;
-          o.sampling = design::parse_sampling(sampling, "sampling");
-          o.sensitivity = sensitivity;
-          o.bootstrap = bootstrap;
-          o.confidence = confidence;
-          o.bins = bins;
+          design::ToleranceOptions o =
+              tolerance_options(samples, seed, sampling, sensitivity, bootstrap, confidence, bins);
           o.threads = thread_count(threads);
           design::ToleranceResult r;
           {
@@ -100,6 +118,88 @@ void bind_design(py::module_& m) {
         py::arg("study"), py::arg("is_file"), py::arg("base_dir"), py::arg("config"), py::arg("samples"),
         py::arg("seed"), py::arg("sampling"), py::arg("sensitivity"), py::arg("bootstrap"), py::arg("confidence"),
         py::arg("bins"), py::arg("threads"));
+
+  m.def("_study_config",
+        [](const std::string& study, bool is_file, const std::string& base_dir, const Config& base) {
+          return load(study, is_file, base_dir, base).config;
+        },
+        py::arg("study"), py::arg("is_file"), py::arg("base_dir"), py::arg("config"),
+        "The configuration a study is evaluated on: `config` with the study's config files and [set] applied.");
+
+  py::class_<TolerancePlanHandle>(m, "_TolerancePlan")
+      .def(py::init([](const std::string& study, bool is_json, const std::string& origin, const std::string& base_dir,
+                       const Config& config, std::size_t samples, std::uint64_t seed, const std::string& sampling,
+                       bool sensitivity, int bootstrap, double confidence, int bins) {
+             design::Study st;
+             if (is_json) {
+               nlohmann::json j;
+               try {
+                 j = nlohmann::json::parse(study);
+               } catch (const nlohmann::json::exception& e) {
+                 throw InputError(fmt::format("study: not a table of tables and lists ({})", e.what()));
+               }
+               st = design::parse_study_json(j, origin, base_dir);
+             } else {
+               st = design::parse_study_toml(study, origin, base_dir);
+             }
+             design::ToleranceOptions o =
+                 tolerance_options(samples, seed, sampling, sensitivity, bootstrap, confidence, bins);
+             o.threads = 1;
+             return std::make_unique<TolerancePlanHandle>(TolerancePlanHandle{design::TolerancePlan(st, config, o), {}});
+           }),
+           py::arg("study"), py::arg("is_json"), py::arg("origin"), py::arg("base_dir"), py::arg("config"),
+           py::arg("samples"), py::arg("seed"), py::arg("sampling"), py::arg("sensitivity"), py::arg("bootstrap"),
+           py::arg("confidence"), py::arg("bins"),
+           "`study`: TOML text (is_json false) or JSON text; `config`: the resolved configuration (_study_config).")
+      .def_property_readonly("evaluations", [](const TolerancePlanHandle& h) { return h.plan.evaluations(); })
+      .def_property_readonly("gathered", [](const TolerancePlanHandle& h) { return h.rows.count; })
+      .def("chunk",
+           [](const TolerancePlanHandle& h, std::size_t first, std::size_t count) {
+             design::ToleranceRows r;
+             {
+               py::gil_scoped_release release;
+               r = h.plan.evaluate(first, count);
+             }
+             py::list errors;
+             std::size_t failed = 0;
+             for (const auto& e : r.errors) {
+               errors.append(py::str(e));
+               failed += e.empty() ? 0 : 1;
+             }
+             const auto* bytes = reinterpret_cast<const char*>(r.values.data());
+             return py::make_tuple(py::bytes(bytes, r.values.size() * sizeof(double)), errors, failed);
+           },
+           py::arg("first"), py::arg("count"),
+           "The evaluations of rows [first, first + count): (the metrics' values as doubles in this "
+           "machine's byte order, row by row; the error of each row, empty if it ran; the failed count).")
+      .def("add",
+           [](TolerancePlanHandle& h, std::size_t first, const py::bytes& values, const std::vector<std::string>& errors) {
+             design::ToleranceRows r;
+             r.first = first;
+             r.count = errors.size();
+             const std::string_view data(values);
+             if (data.size() != r.count * h.plan.metric_count() * sizeof(double)) {
+               throw InputError(fmt::format("tolerance rows from {}: {} bytes of values for {} rows of {} metrics",
+                                            first, data.size(), r.count, h.plan.metric_count()));
+             }
+             r.values.resize(r.count * h.plan.metric_count());
+             std::memcpy(r.values.data(), data.data(), data.size());
+             r.errors = errors;
+             h.rows.append(r);
+           },
+           py::arg("first"), py::arg("values"), py::arg("errors"), "Gathers the next rows (as chunk() returned them).")
+      .def("files",
+           [](const TolerancePlanHandle& h) {
+             design::ToleranceResult r;
+             std::vector<std::pair<std::string, std::string>> files;
+             {
+               py::gil_scoped_release release;
+               r = h.plan.assemble(h.rows);
+               files = isusim::result_files("tolerance", r.result);
+             }
+             return py::make_tuple(files, r.result.summary.dump(), r.failed_evaluations);
+           },
+           "The files of `isusim tolerance` from every row gathered: ([(name, text)], summary JSON, failed).");
 
   m.def("fit",
         [](const std::string& loops, bool loops_is_file, const std::string& study, bool is_file,

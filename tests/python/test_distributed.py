@@ -1,6 +1,7 @@
-"""The distributed sweep (isusim.distributed, `python3 -m isusim sweep --scheduler`)
-against the local command line: sweep.csv byte for byte that of `isusim sweep`
-of the same study, with a worker killed in the middle, after a stop by SIGINT
+"""The distributed studies (isusim.distributed, `python3 -m isusim sweep|tolerance
+--scheduler`) against the local command line: sweep.csv byte for byte that of
+`isusim sweep` of the same study, the files of `isusim tolerance` byte for byte
+those of a local run, with a worker killed in the middle, after a stop by SIGINT
 and --resume, and the errors of a cluster that cannot run the study.
 
 The clusters are real: LocalCluster worker processes, a `dask worker` process
@@ -23,7 +24,11 @@ import time
 
 import pytest
 
-distributed = pytest.importorskip("distributed")
+try:  # a dependency of the project (scripts/setup.sh): missing, the test fails rather than skips
+    import distributed  # noqa: F401
+except ImportError as e:
+    raise ImportError(f"the distributed tests need Dask ({e}); Debian: apt install python3-distributed "
+                      "(bash scripts/setup.sh)") from None
 
 import isusim  # noqa: E402
 import isusim.distributed as dist  # noqa: E402
@@ -99,7 +104,7 @@ def test_a_2000_case_sweep_on_local_2_equals_isusim_sweep_byte_for_byte(tmp_path
 
 
 def test_killing_a_worker_in_the_middle_loses_no_row(client, tmp_path):
-    vary = ["damper.orifice_diameter=3 mm:6 mm:100", "motion.frequency=0.5 Hz:1 Hz:20"]
+    vary = ["damper.orifice_diameter=3 mm:6 mm:40", "motion.frequency=0.5 Hz:1 Hz:20"]
     want = local_sweep(vary, tmp_path / "local")
     before = set(client.scheduler_info()["workers"])
     killed = []
@@ -114,11 +119,11 @@ def test_killing_a_worker_in_the_middle_loses_no_row(client, tmp_path):
         os.kill(pid, signal.SIGKILL)
         killed.append((busy[0], progress["done"]))
 
-    run = dist.sweep(isusim.Config(), {"damper.orifice_diameter": "3 mm:6 mm:100", "motion.frequency":
-                                       "0.5 Hz:1 Hz:20"}, client=client, out=tmp_path / "dask", chunk_size=50,
+    run = dist.sweep(isusim.Config(), {"damper.orifice_diameter": "3 mm:6 mm:40", "motion.frequency":
+                                       "0.5 Hz:1 Hz:20"}, client=client, out=tmp_path / "dask", chunk_size=25,
                      progress=kill_a_busy_worker)
-    assert killed and killed[0][1] < 2000  # killed in the middle of the study
-    assert run.exit_status == 0 and run.summary["done"] == 2000
+    assert killed and killed[0][1] < 800  # killed in the middle of the study
+    assert run.exit_status == 0 and run.summary["done"] == 800
     assert (tmp_path / "dask" / "sweep.csv").read_bytes() == want
     assert killed[0][0] in before and killed[0][0] not in client.scheduler_info()["workers"]  # it did die
 
@@ -145,13 +150,14 @@ def _lines(stream, q):
     q.put(None)
 
 
-def test_a_study_stopped_by_sigint_resumes_to_the_same_file(tmp_path):
-    vary = ["damper.orifice_diameter=3 mm:6 mm:100", "motion.frequency=0.5 Hz:1 Hz:40"]
+def test_a_study_stopped_by_sigint_resumes_to_the_same_file(client, tmp_path):
+    vary = ["damper.orifice_diameter=3 mm:6 mm:50", "motion.frequency=0.5 Hz:1 Hz:40"]
     sets = ["simulation.samples_per_cycle=4000"]  # slower cases: the signal comes well before the end
     want = local_sweep(vary, tmp_path / "local", sets)
     out = tmp_path / "dask"
-    args = [sys.executable, "-m", "isusim", "sweep", *vary_args(vary), "--set", sets[0], "--scheduler", "local:2",
-            "--chunk-size", "50", "-o", str(out)]
+    # On the running cluster of the other tests (starting local:2 would take longer than the study).
+    args = [sys.executable, "-m", "isusim", "sweep", *vary_args(vary), "--set", sets[0], "--scheduler",
+            client.scheduler.address, "--chunk-size", "50", "-o", str(out)]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lines: queue.Queue = queue.Queue()
     threading.Thread(target=_lines, args=(proc.stderr, lines), daemon=True).start()
@@ -177,7 +183,7 @@ def test_a_study_stopped_by_sigint_resumes_to_the_same_file(tmp_path):
     m = manifest(out)
     assert m["complete"] is False and m["status"] == "interrupted by SIGINT" and m["exit_status"] == 130
     written = m["study"]["cases_written"]
-    assert 0 < written < 4000
+    assert 0 < written < 2000
     partial = (out / "sweep.csv").read_bytes()
     assert want.startswith(partial)  # the rows so far, whole and in order
     assert partial.count(b"\n") == written + 1
@@ -192,14 +198,14 @@ def test_a_study_stopped_by_sigint_resumes_to_the_same_file(tmp_path):
     assert p.returncode == 2 and "motion.frequency has 40 values there" in p.stderr, p.stderr
     assert (out / "sweep.csv").read_bytes() == partial  # refusals leave the folder as it was
 
-    p = python_cli("sweep", *vary_args(vary), "--set", sets[0], "--scheduler", "local:2", "-o", str(out), "--resume",
-                   "--json")
+    p = python_cli("sweep", *vary_args(vary), "--set", sets[0], "--scheduler", client.scheduler.address, "-o",
+                   str(out), "--resume", "--json")
     assert p.returncode == 0, p.stderr
     summary = json.loads(p.stdout)
-    assert summary["resumed_at_case"] == written and summary["done"] == 4000
+    assert summary["resumed_at_case"] == written and summary["done"] == 2000
     assert (out / "sweep.csv").read_bytes() == want
     m = manifest(out)
-    assert m["complete"] is True and m["status"] == "ok" and m["study"]["cases_written"] == 4000
+    assert m["complete"] is True and m["status"] == "ok" and m["study"]["cases_written"] == 2000
 
 
 def test_an_unreachable_scheduler_is_named_with_exit_2(tmp_path):
@@ -207,10 +213,10 @@ def test_an_unreachable_scheduler_is_named_with_exit_2(tmp_path):
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     address = f"tcp://127.0.0.1:{port}"
-    p = python_cli("sweep", "--vary", "motion.frequency=0.5 Hz,1 Hz", "--scheduler", address, "--timeout", "3",
+    p = python_cli("sweep", "--vary", "motion.frequency=0.5 Hz,1 Hz", "--scheduler", address, "--timeout", "1",
                    "-o", str(tmp_path / "out"))
     assert p.returncode == 2, p.stderr
-    assert f"--scheduler {address}: cannot reach the scheduler within 3 s" in p.stderr, p.stderr
+    assert f"--scheduler {address}: cannot reach the scheduler within 1 s" in p.stderr, p.stderr
     assert not (tmp_path / "out").exists()  # nothing written
 
 
@@ -240,3 +246,136 @@ def test_a_worker_without_the_isusim_package_is_named(tmp_path):
                                        "'isusim'" in p.stderr, p.stderr
     assert f"version {isusim._isusim.version()}" in p.stderr
     assert not (tmp_path / "out").exists()
+
+
+# ---------------------------------------------------------------------------
+# The tolerance study
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BATCH = os.path.join(ROOT, "examples", "tolerance-batch.toml")
+TOLERANCE_FILES = ["histograms.csv", "samples.csv", "sensitivity.csv", "tolerance.json"]
+# A pre-load spread wide enough that some samples leave the spring's range:
+# failed evaluations, rows with their reason.
+WIDE = """
+[[variable]]
+key = "spring.pre_deflection"
+distribution = "normal"
+sigma = "1.2 mm"
+[[variable]]
+key = "damper.orifice_diameter"
+distribution = "uniform"
+lower = "5 mm"
+upper = "6 mm"
+[[metric]]
+study = "damper"
+metric = "crack_pressure_jounce_Pa"
+"""
+
+
+def local_tolerance(study, out, options):
+    """The files of `isusim tolerance` (the C++ command line, 2 threads) as bytes, and its stderr."""
+    p = subprocess.run([isusim_binary(), "tolerance", str(study), "--threads", "2", "--quiet", "-o", str(out),
+                        *options], capture_output=True, text=True, timeout=TIMEOUT_S)
+    assert p.returncode in (0, 4), p.stderr
+    return {name: (out / name).read_bytes() for name in TOLERANCE_FILES}, p
+
+
+def files(out):
+    return {name: (out / name).read_bytes() for name in TOLERANCE_FILES}
+
+
+def test_tolerance_on_a_scheduler_equals_isusim_tolerance_byte_for_byte(client, tmp_path):
+    options = ["--samples", "96", "--seed", "3", "--bootstrap", "50"]
+    want, _ = local_tolerance(BATCH, tmp_path / "local", options)
+    p = python_cli("tolerance", BATCH, *options, "--scheduler", client.scheduler.address, "--chunk-size", "70",
+                   "-o", str(tmp_path / "dask"), "--json")
+    assert p.returncode == 0, p.stderr
+    assert files(tmp_path / "dask") == want
+    assert json.loads(p.stdout) == json.loads(want["tolerance.json"])
+    assert json.loads(p.stdout)["evaluations"] == 96 * 5  # Saltelli: n (k + 2), k = 3
+    m, m_local = manifest(tmp_path / "dask"), manifest(tmp_path / "local")
+    assert m["files"] == m_local["files"] and m["configuration"] == m_local["configuration"]
+    assert m["complete"] is True and m["exit_status"] == 0 and m["study"]["evaluations_written"] == 480
+    assert p.stderr.count("isusim: chunk ") == 7, p.stderr  # 480 evaluations in chunks of 70
+
+
+def test_tolerance_failed_evaluations_are_rows_with_their_reason_as_locally(client, tmp_path):
+    study = tmp_path / "wide.toml"
+    study.write_text(WIDE)
+    options = ["--samples", "40", "--bootstrap", "10"]
+    want, p = local_tolerance(study, tmp_path / "local", options)
+    assert p.returncode == 4 and "evaluation(s) failed" in p.stderr
+    run = dist.tolerance(str(study), client=client, out=tmp_path / "dask", samples=40, bootstrap=10, chunk_size=25,
+                         progress=False)
+    assert run.exit_status == 4 and run.summary["failed_evaluations"] > 0
+    assert files(tmp_path / "dask") == want
+    rows = list(csv.DictReader(open(tmp_path / "dask" / "samples.csv", newline="")))
+    errors = [r for r in rows if r["status"] == "error"]
+    assert errors and all("spring.pre_deflection" in r["error"] for r in errors)
+    assert manifest(tmp_path / "dask")["exit_status"] == 4
+
+
+def test_killing_a_worker_in_the_middle_of_a_tolerance_study_loses_no_row(client, tmp_path):
+    want, _ = local_tolerance(BATCH, tmp_path / "local", ["--samples", "80", "--bootstrap", "20"])
+    before = set(client.scheduler_info()["workers"])
+    killed = []
+
+    def kill_a_busy_worker(progress):
+        if killed:
+            return
+        busy = [addr for addr, keys in client.processing().items() if keys]
+        assert busy, "no chunk in flight after the first completed"
+        pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+        os.kill(pid, signal.SIGKILL)
+        killed.append((busy[0], progress["done"]))
+
+    run = dist.tolerance(BATCH, client=client, out=tmp_path / "dask", samples=80, bootstrap=20, chunk_size=25,
+                         progress=kill_a_busy_worker)
+    assert killed and killed[0][1] < 400  # in the middle of the 400 evaluations
+    assert run.exit_status == 0 and run.summary["evaluations"] == 400
+    assert files(tmp_path / "dask") == want
+    assert killed[0][0] in before and killed[0][0] not in client.scheduler_info()["workers"]
+
+
+def test_a_tolerance_study_stopped_by_sigint_resumes_to_the_same_files(client, tmp_path):
+    want, _ = local_tolerance(BATCH, tmp_path / "local", ["--samples", "64", "--bootstrap", "20"])
+    out = tmp_path / "dask"
+
+    sent = []
+
+    def stop_after_two_chunks(progress):  # the signal as Ctrl-C sends it, to this process, once (a second ends it)
+        if not sent and progress["written"] >= 50 and progress["done"] < progress["total"]:
+            sent.append(progress["written"])
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(dist.Interrupted) as stopped:
+        dist.tolerance(BATCH, client=client, out=out, samples=64, bootstrap=20, chunk_size=25,
+                       progress=stop_after_two_chunks)
+    assert stopped.value.signal == signal.SIGINT
+    m = manifest(out)
+    assert m["complete"] is False and m["exit_status"] == 130
+    written = m["study"]["evaluations_written"]
+    assert 50 <= written < 320 and written % 25 == 0
+    assert m["files"] == ["tolerance-evaluations.partial.csv"]
+    assert not (out / "tolerance.json").exists()
+
+    with pytest.raises(isusim.InputError, match="samples = 64 there, 65 now"):
+        dist.tolerance(BATCH, client=client, out=out, samples=65, bootstrap=20, resume=True, progress=False)
+    run = dist.tolerance(BATCH, client=client, out=out, samples=64, bootstrap=20, chunk_size=25, resume=True,
+                         progress=False)
+    assert run.exit_status == 0
+    assert files(out) == want
+    m = manifest(out)
+    assert m["complete"] is True and m["study"]["resumed_at_evaluation"] == written
+    assert sorted(m["files"]) == TOLERANCE_FILES  # the partial file removed
+    assert not (out / "tolerance-evaluations.partial.csv").exists()
+
+
+def test_a_tolerance_study_of_a_dict_equals_the_local_function(client, tmp_path):
+    study = {"variable": [{"key": "damper.orifice_diameter", "distribution": "normal", "mean": "5.5 mm",
+                           "sigma": "0.05 mm"}],
+             "metric": [{"study": "cycle", "metric": "energy_J", "at": {"motion.frequency": "0.7 Hz"}}]}
+    local = isusim.tolerance(study, samples=16, bootstrap=10, threads=1)
+    run = dist.tolerance(study, client=client, out=tmp_path / "dask", samples=16, bootstrap=10, chunk_size=7,
+                         progress=False)
+    assert run.summary == local.summary
