@@ -628,9 +628,9 @@ def _write_sweep(folder, study: _SweepStudy, client, chunks: list, size: int, n_
     return run
 
 
-def _resume_point(out: str, spec, config_toml: str, options: list, names: _Names) -> dict:
-    """What an earlier run in `out` wrote, after checking that it is this study:
-    {written, text (its rows), ok, failed, failures, values, origin}."""
+def _earlier_manifest(out: str, names: _Names, kind: str):
+    """(manifest, its study entry) of the earlier distributed study of this kind in `out`,
+    written by this version; InputError naming what is there otherwise."""
     manifest_path = os.path.join(out, "manifest.json")
     try:
         with open(manifest_path, encoding="utf-8") as f:
@@ -640,14 +640,22 @@ def _resume_point(out: str, spec, config_toml: str, options: list, names: _Names
                          "resume (run without it to start one)") from None
     except (OSError, ValueError) as e:
         raise InputError(f"{names.resume}: cannot read {manifest_path}: {e}") from None
-    study = m.get("study") if isinstance(m, dict) else None
-    if m.get("command") != "sweep" or not isinstance(study, dict) or study.get("kind") != "sweep":
+    entry = m.get("study") if isinstance(m, dict) else None
+    if m.get("command") != kind or not isinstance(entry, dict) or entry.get("kind") != kind:
         what = f"`isusim {m.get('command')}`" if isinstance(m, dict) and m.get("command") else "another program"
-        raise InputError(f"{names.resume}: {out} holds the files of {what}, not of a distributed sweep "
-                         "(python3 -m isusim sweep --scheduler ...): nothing to resume")
+        raise InputError(f"{names.resume}: {out} holds the files of {what}, not of a distributed {kind} study "
+                         f"(python3 -m isusim {kind} --scheduler ...): nothing to resume")
     if m.get("isusim_version") != _isusim.version():
         raise InputError(f"{names.resume}: {out} was written by isusim {m.get('isusim_version')}, this is "
-                         f"{_isusim.version()}: its rows may differ; start the study again")
+                         f"{_isusim.version()}: its results may differ; start the study again")
+    return m, entry
+
+
+def _resume_point(out: str, spec, config_toml: str, options: list, names: _Names) -> dict:
+    """What an earlier run in `out` wrote, after checking that it is this study:
+    {written, text (its rows), ok, failed, failures, values, origin}."""
+    m, study = _earlier_manifest(out, names, "sweep")
+    manifest_path = os.path.join(out, "manifest.json")
     if m.get("configuration") != config_toml:
         raise InputError(f"{names.resume}: {out} holds a study of another configuration: "
                          f"{_config_difference(m.get('configuration', ''), config_toml)}; resume with the same "
@@ -836,23 +844,8 @@ def _tolerance_resume_point(study: _ToleranceStudy) -> dict:
     """What an earlier run in study.out gathered, after checking that it is this study:
     {written, values (bytes), errors}."""
     names, out = study.names, study.out
+    m, entry = _earlier_manifest(out, names, "tolerance")
     manifest_path = os.path.join(out, "manifest.json")
-    try:
-        with open(manifest_path, encoding="utf-8") as f:
-            m = json.load(f)
-    except FileNotFoundError:
-        raise InputError(f"{names.resume}: {manifest_path} does not exist: there is no earlier study in {out} to "
-                         "resume (run without it to start one)") from None
-    except (OSError, ValueError) as e:
-        raise InputError(f"{names.resume}: cannot read {manifest_path}: {e}") from None
-    entry = m.get("study") if isinstance(m, dict) else None
-    if not isinstance(entry, dict) or entry.get("kind") != "tolerance":
-        what = f"`isusim {m.get('command')}`" if isinstance(m, dict) and m.get("command") else "another program"
-        raise InputError(f"{names.resume}: {out} holds the files of {what}, not of a distributed tolerance study "
-                         "(python3 -m isusim tolerance --scheduler ...): nothing to resume")
-    if m.get("isusim_version") != _isusim.version():
-        raise InputError(f"{names.resume}: {out} was written by isusim {m.get('isusim_version')}, this is "
-                         f"{_isusim.version()}: its evaluations may differ; start the study again")
     if entry.get("study") != study.source:
         raise InputError(f"{names.resume}: {out} holds another study than {study.source['origin']} (its text "
                          "differs); resume with the same study, or start it in another folder")

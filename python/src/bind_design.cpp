@@ -28,19 +28,22 @@ struct Loaded {
   Config config = Config::empty();
 };
 
+// A study given as JSON text (the dicts of isusim.design) or as TOML text.
+design::Study parse_study(const std::string& text, bool is_json, const std::string& origin,
+                          const std::string& base_dir) {
+  if (!is_json) return design::parse_study_toml(text, origin, base_dir);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not a table of tables and lists ({})", origin, e.what()));
+  }
+  return design::parse_study_json(j, origin, base_dir);
+}
+
 Loaded load(const std::string& study, bool is_file, const std::string& base_dir, const Config& base) {
   Loaded l;
-  if (is_file) {
-    l.study = design::read_study_file(study);
-  } else {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(study);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("study: not a table of tables and lists ({})", e.what()));
-    }
-    l.study = design::parse_study_json(j, "study", base_dir);
-  }
+  l.study = is_file ? design::read_study_file(study) : parse_study(study, true, "study", base_dir);
   l.config = design::study_config(l.study, base);
   return l;
 }
@@ -130,18 +133,7 @@ void bind_design(py::module_& m) {
       .def(py::init([](const std::string& study, bool is_json, const std::string& origin, const std::string& base_dir,
                        const Config& config, std::size_t samples, std::uint64_t seed, const std::string& sampling,
                        bool sensitivity, int bootstrap, double confidence, int bins) {
-             design::Study st;
-             if (is_json) {
-               nlohmann::json j;
-               try {
-                 j = nlohmann::json::parse(study);
-               } catch (const nlohmann::json::exception& e) {
-                 throw InputError(fmt::format("study: not a table of tables and lists ({})", e.what()));
-               }
-               st = design::parse_study_json(j, origin, base_dir);
-             } else {
-               st = design::parse_study_toml(study, origin, base_dir);
-             }
+             const design::Study st = parse_study(study, is_json, origin, base_dir);
              design::ToleranceOptions o =
                  tolerance_options(samples, seed, sampling, sensitivity, bootstrap, confidence, bins);
              o.threads = 1;

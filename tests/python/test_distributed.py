@@ -103,10 +103,9 @@ def test_a_2000_case_sweep_on_local_2_equals_isusim_sweep_byte_for_byte(tmp_path
     assert p.stderr.count("isusim: chunk ") == 14, p.stderr
 
 
-def test_killing_a_worker_in_the_middle_loses_no_row(client, tmp_path):
-    vary = ["damper.orifice_diameter=3 mm:6 mm:40", "motion.frequency=0.5 Hz:1 Hz:20"]
-    want = local_sweep(vary, tmp_path / "local")
-    before = set(client.scheduler_info()["workers"])
+def worker_killer(client):
+    """A progress function that kills (SIGKILL) the process of a worker with chunks
+    assigned when the first chunk completes, and the list of (address, cases done then)."""
     killed = []
 
     def kill_a_busy_worker(progress):
@@ -118,6 +117,15 @@ def test_killing_a_worker_in_the_middle_loses_no_row(client, tmp_path):
         pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
         os.kill(pid, signal.SIGKILL)
         killed.append((busy[0], progress["done"]))
+
+    return kill_a_busy_worker, killed
+
+
+def test_killing_a_worker_in_the_middle_loses_no_row(client, tmp_path):
+    vary = ["damper.orifice_diameter=3 mm:6 mm:40", "motion.frequency=0.5 Hz:1 Hz:20"]
+    want = local_sweep(vary, tmp_path / "local")
+    before = set(client.scheduler_info()["workers"])
+    kill_a_busy_worker, killed = worker_killer(client)
 
     run = dist.sweep(isusim.Config(), {"damper.orifice_diameter": "3 mm:6 mm:40", "motion.frequency":
                                        "0.5 Hz:1 Hz:20"}, client=client, out=tmp_path / "dask", chunk_size=25,
@@ -318,16 +326,7 @@ def test_tolerance_failed_evaluations_are_rows_with_their_reason_as_locally(clie
 def test_killing_a_worker_in_the_middle_of_a_tolerance_study_loses_no_row(client, tmp_path):
     want, _ = local_tolerance(BATCH, tmp_path / "local", ["--samples", "80", "--bootstrap", "20"])
     before = set(client.scheduler_info()["workers"])
-    killed = []
-
-    def kill_a_busy_worker(progress):
-        if killed:
-            return
-        busy = [addr for addr, keys in client.processing().items() if keys]
-        assert busy, "no chunk in flight after the first completed"
-        pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
-        os.kill(pid, signal.SIGKILL)
-        killed.append((busy[0], progress["done"]))
+    kill_a_busy_worker, killed = worker_killer(client)
 
     run = dist.tolerance(BATCH, client=client, out=tmp_path / "dask", samples=80, bootstrap=20, chunk_size=25,
                          progress=kill_a_busy_worker)
