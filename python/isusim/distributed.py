@@ -52,8 +52,8 @@ __all__ = ["ClusterError", "Interrupted", "StudyRun", "cluster", "sweep", "toler
 
 #: Cases (sweep) and evaluations (tolerance) per chunk unless chunk_size is given
 #: (docs/distributed.md, "Chunk size").
-DEFAULT_CHUNK_SIZE = 500
-DEFAULT_TOLERANCE_CHUNK_SIZE = 500
+DEFAULT_CHUNK_SIZE = 1000
+DEFAULT_TOLERANCE_CHUNK_SIZE = 1000
 #: Seconds to reach a scheduler, and to wait for a worker's answer to the preflight.
 CONNECT_TIMEOUT_S = 10.0
 PREFLIGHT_TIMEOUT_S = 60.0
@@ -1153,7 +1153,8 @@ def add_tolerance_parser(sub) -> None:
     p.add_argument("--samples", type=int, default=1000, help="samples n (the sensitivity indices cost n (k + 2) "
                                                              "evaluations; default 1000)")
     p.add_argument("--seed", type=int, default=1, help="seed of the sampling and the bootstrap (default 1)")
-    p.add_argument("--sampling", default="sobol", help="sobol or lhs (Latin hypercube; default sobol)")
+    p.add_argument("--sampling", default="sobol", choices=("sobol", "lhs"),
+                   help="sobol or lhs (Latin hypercube; default sobol)")
     p.add_argument("--no-sensitivity", action="store_true", help="only the distribution (n evaluations)")
     p.add_argument("--bootstrap", type=int, default=500, help="bootstrap resamples of the indices' intervals "
                                                               "(default 500)")
