@@ -989,6 +989,12 @@ def _write_tolerance(folder, study: _ToleranceStudy, client, chunks: list, size:
             stopped = e.signal
         finally:
             show.end()
+        if not stopped:
+            # Every evaluation is in: a first signal from here on lets the files be
+            # assembled and written (the study is complete), a second ends the process.
+            del partial  # not committed: no such file in the folder
+            files, summary_text, failed = study.plan.files()
+            paths = [folder.write_file(name, text) for name, text in files]
     if stopped:
         path = partial.commit()
         folder.set_entry("study", json.dumps(_tolerance_entry(study, written, size, scheduler_text)))
@@ -1000,9 +1006,6 @@ def _write_tolerance(folder, study: _ToleranceStudy, client, chunks: list, size:
                                  f"evaluations; {path} holds those done")
         e.run = run
         raise e
-    del partial  # not committed: no such file in the folder
-    files, summary_text, failed = study.plan.files()
-    paths = [folder.write_file(name, text) for name, text in files]
     folder.set_entry("study", json.dumps(_tolerance_entry(study, written, size, scheduler_text)))
     status = 4 if failed else 0
     folder.finish(status, False)
