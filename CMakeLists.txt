@@ -59,6 +59,7 @@ endif()
 add_library(isusim_objects OBJECT
   src/core/units.cpp
   src/core/number.cpp
+  src/core/version.cpp
   src/config/config.cpp
   src/unit/disc_spring.cpp
   src/unit/damper.cpp
@@ -91,6 +92,7 @@ add_library(isusim_objects OBJECT
   src/io/table.cpp
   src/io/csv.cpp
   src/io/atomic_file.cpp
+  src/io/run_folder.cpp
 )
 include(GNUInstallDirs)
 # Usage requirements of the library, for the objects and for both libraries made of them.
@@ -105,6 +107,7 @@ function(isusim_core_usage target)
             $<BUILD_INTERFACE:isusim_warnings>)
 endfunction()
 isusim_core_usage(isusim_objects)
+target_compile_definitions(isusim_objects PRIVATE ISUSIM_VERSION="${PROJECT_VERSION}")
 # Private headers of the library (src/studies/least_squares.h: Ceres stays out of include/).
 target_include_directories(isusim_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Exported functions stay inlinable inside the shared library.
