@@ -74,6 +74,10 @@ add_library(isusim_objects OBJECT
   src/transient/hydraulic_model.cpp
   src/transient/integrator.cpp
   src/transient/transient.cpp
+  src/transient/unit_drive.cpp
+  src/fmu/variables.cpp
+  src/fmu/slave.cpp
+  src/fmu/archive.cpp
   src/studies/studies.cpp
   src/studies/bench_data.cpp
   src/studies/calibration.cpp
@@ -131,11 +135,32 @@ add_executable(isusim
   apps/isusim/cmd_optimize.cpp
   apps/isusim/cmd_tolerance.cpp
   apps/isusim/cmd_fit.cpp
+  apps/isusim/cmd_fmu.cpp
   apps/isusim/design_options.cpp
   apps/isusim/progress.cpp
 )
 target_link_libraries(isusim PRIVATE isusim::core CLI11::CLI11 isusim_warnings)
 target_compile_definitions(isusim PRIVATE ISUSIM_VERSION="${PROJECT_VERSION}")
+
+# The co-simulation FMU's binary (docs/fmu.md): the FMI 3.0 and 2.0 C
+# functions over the library, one self-contained shared object that
+# `isusim fmu` packs as binaries/<platform>/isusim.so. Only the fmi* functions
+# are exported (the library's symbols stay inside, so that two FMUs built from
+# different versions of isusim can live in one importer).
+set(ISUSIM_FMU_BINARY_NAME isusim-fmu)
+add_library(isusim_fmu MODULE src/fmu/instance.cpp src/fmu/fmi3.cpp src/fmu/fmi2.cpp)
+target_link_libraries(isusim_fmu PRIVATE isusim::core isusim_warnings)
+set_target_properties(isusim_fmu PROPERTIES
+  OUTPUT_NAME ${ISUSIM_FMU_BINARY_NAME} PREFIX "" SUFFIX ".so"
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(isusim_fmu PRIVATE -Wl,--exclude-libs,ALL -Wl,--as-needed)
+if(NOT ISUSIM_SANITIZE AND NOT ISUSIM_BUILD_FUZZ)
+  target_link_options(isusim_fmu PRIVATE -Wl,--no-undefined)
+endif()
+set_source_files_properties(src/fmu/archive.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ISUSIM_FMU_BUILD_BINARY=\"${CMAKE_BINARY_DIR}/${ISUSIM_FMU_BINARY_NAME}.so\"")
+add_dependencies(isusim isusim_fmu)
 
 # `cmake --install build/release --prefix P` installs (docs: README.md, "Install"):
 #   P/lib/libisusim_core.so, P/include/isusim/<layer>/*.h and the CMake package
@@ -163,6 +188,7 @@ if(ISUSIM_SHARED_SUPPORTED AND NOT ISUSIM_SANITIZE AND NOT ISUSIM_BUILD_FUZZ)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isusimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/isusimConfigVersion.cmake
           DESTINATION ${ISUSIM_CMAKE_DIR})
   install(TARGETS isusim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS isusim_fmu LIBRARY DESTINATION lib/isusim)  # where find_fmu_binary looks (fmu/archive.h)
   install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/isusim)
   set(ISUSIM_INSTALLABLE ON)
 endif()

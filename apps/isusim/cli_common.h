@@ -153,5 +153,6 @@ void add_response_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_tolerance_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
+void add_fmu_command(CLI::App& app);
 
 }  // namespace isusim::cli

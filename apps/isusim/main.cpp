@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   add_optimize_command(app);
   add_tolerance_command(app);
   add_fit_command(app);
+  add_fmu_command(app);
   one_value_per_option(app);
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) command->footer(kFooter);
   try {

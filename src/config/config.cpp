@@ -140,6 +140,8 @@ constexpr std::array kKeys{
           "a millisecond to a day; a value 1000 times another is not caught", "motion.kind=chirp"},
   KeySpec{"motion.file", Dimension::text, "", 0, 0, true, true, "", "", "", Source::assumed, "CSV file of a measured wheel motion: a header t_s,W_D_m, then rows of time (s, increasing) and wheel displacement from SP (m); a relative path is taken from the directory of the configuration file that gives it (from the working directory with --set)",
           "", "motion.kind=file"},
+  KeySpec{"motion.interpolation", Dimension::choice, "pchip", 0, 0, true, true, "pchip|linear", "", "", Source::specification, "how the samples of a motion file are joined: the shape-preserving cubic spline (its derivative the velocity), or straight lines with the velocity constant between two samples, as a co-simulation master that sets position and velocity at each communication point feeds the FMU (docs/fmu.md)",
+          "", "motion.kind=file"},
   // simulation: docs/model.md §7
   KeySpec{"simulation.samples_per_cycle", Dimension::count, "2000", 100, 1e7, true, true, "", "", "", Source::numerical, "samples per period N (of the quasi-static cycle, and of a time-domain run of a periodic motion)",
           "a whole number; below 100 the events are not resolved"},
@@ -967,7 +969,11 @@ UnitParams Config::resolve() const {
     mo.frequency_end_Hz = r.number("motion.frequency_end");
     mo.duration_s = r.number("motion.duration");
   }
-  if (mo.kind == MotionKind::file) mo.file = r.text("motion.file");
+  if (mo.kind == MotionKind::file) {
+    mo.file = r.text("motion.file");
+    mo.interpolation = r.choice("motion.interpolation") == "linear" ? MotionInterpolation::linear
+                                                                     : MotionInterpolation::pchip;
+  }
 
   SimulationParams& sim = p.simulation;
   sim.samples_per_cycle = r.count("simulation.samples_per_cycle");

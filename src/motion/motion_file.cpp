@@ -145,7 +145,8 @@ struct TabulatedMotion::Spline {
   boost::math::interpolators::pchip<std::vector<double>> pchip;
 };
 
-TabulatedMotion::TabulatedMotion(MotionTable table) : table_(std::move(table)) {
+TabulatedMotion::TabulatedMotion(MotionTable table, MotionInterpolation interpolation)
+    : table_(std::move(table)), interpolation_(interpolation) {
   const auto& t = table_.t_s;
   if (t.size() < kMinMotionRows || t.size() != table_.W_D_m.size()) {
     throw InputError(fmt::format("{}: {} row(s); at least {} are needed", table_.source, t.size(), kMinMotionRows));
@@ -158,6 +159,11 @@ TabulatedMotion::TabulatedMotion(MotionTable table) : table_(std::move(table)) {
     }
     min_interval_s_ = std::min(min_interval_s_, t[i] - t[i - 1]);
   }
+  if (interpolation_ == MotionInterpolation::linear) {
+    const auto& W = table_.W_D_m;
+    for (std::size_t i = 0; i + 1 < t.size(); ++i) slope_m_s_.push_back((W[i + 1] - W[i]) / (t[i + 1] - t[i]));
+    return;
+  }
   std::vector<double> x = t;
   std::vector<double> y = table_.W_D_m;
   try {
@@ -169,9 +175,30 @@ TabulatedMotion::TabulatedMotion(MotionTable table) : table_(std::move(table)) {
 
 TabulatedMotion::~TabulatedMotion() = default;
 
-WheelState TabulatedMotion::at(double t) const {
+std::size_t TabulatedMotion::interval_of(double t) const {
+  const auto& ts = table_.t_s;
+  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
+  const auto i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - ts.begin() - 1, 0));
+  return std::min(i, ts.size() - 2);
+}
+
+WheelState TabulatedMotion::at(double t) const { return at_on_piece(t, t); }
+
+WheelState TabulatedMotion::at_on_piece(double t, double piece_s) const {
   const double tc = std::clamp(t, start_s(), end_s());
+  if (interpolation_ == MotionInterpolation::linear) {
+    const std::size_t i = interval_of(piece_s);
+    return WheelState{table_.W_D_m[i] + slope_m_s_[i] * (tc - table_.t_s[i]), slope_m_s_[i]};
+  }
   return WheelState{spline_->pchip(tc), spline_->pchip.prime(tc)};
+}
+
+std::optional<double> TabulatedMotion::next_kink_s(double t) const {
+  if (interpolation_ != MotionInterpolation::linear) return std::nullopt;
+  const auto& ts = table_.t_s;
+  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
+  if (it == ts.end()) return std::nullopt;
+  return *it;
 }
 
 }  // namespace isusim

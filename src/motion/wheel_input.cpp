@@ -104,6 +104,16 @@ WheelState WheelInput::at(double t) const {
   }
 }
 
+WheelState WheelInput::at_on_piece(double t, double piece_s) const {
+  if (const auto* f = std::get_if<3>(&motion_)) return (*f)->at_on_piece(t, piece_s);
+  return at(t);
+}
+
+std::optional<double> WheelInput::next_kink_s(double t) const {
+  if (const auto* f = std::get_if<3>(&motion_)) return (*f)->next_kink_s(t);
+  return std::nullopt;
+}
+
 double WheelInput::start_s() const {
   if (const auto* f = std::get_if<3>(&motion_)) return (*f)->start_s();
   return 0.0;
@@ -131,7 +141,9 @@ double WheelInput::max_frequency_Hz() const {
 }
 
 double WheelInput::max_step_s() const {
-  if (const auto* f = std::get_if<3>(&motion_)) return (*f)->min_interval_s();
+  if (const auto* f = std::get_if<3>(&motion_)) {
+    return (*f)->interpolation() == MotionInterpolation::linear ? 0.0 : (*f)->min_interval_s();
+  }
   return 0.1 / max_frequency_Hz();
 }
 
@@ -156,7 +168,7 @@ WheelInput make_wheel_input(const MotionParams& p) {
           table.source, i + 1, table.line[i], w, mm(w), table.t_s[i], mm(p.full_rebound_m), mm(p.full_jounce_m)));
     }
   }
-  return WheelInput::tabulated(std::make_shared<const TabulatedMotion>(std::move(table)));
+  return WheelInput::tabulated(std::make_shared<const TabulatedMotion>(std::move(table), p.interpolation));
 }
 
 }  // namespace isusim

@@ -9,80 +9,13 @@
 
 #include "isusim/core/error.h"
 #include "isusim/transient/integrator.h"
+#include "isusim/transient/unit_drive.h"
 
 namespace isusim {
 namespace {
 
-// No run of a unit needs this many steps or events at one instant; more is a failure.
+// No run of a unit needs this many steps; more is a failure.
 constexpr long kMaxSteps = 50'000'000;
-constexpr std::size_t kMaxEventsPerStep = 8;
-
-// One unit driven by a prescribed motion, as CVODE sees it: the unit's
-// states only (the energies are integrated along the solution, below).
-class UnitDrive final : public OdeSystem {
- public:
-  UnitDrive(const HydraulicModel& m, const WheelInput& motion) : m_(m), motion_(motion), n_(state_size(m)) {}
-
-  std::size_t size() const { return n_; }
-
-  UnitEvaluation evaluate(double t, std::span<const double> y, bool with_forces = true) {
-    ++evaluations;
-    if (t != pose_t_) {  // the motion and the linkage at t, once per time (Newton iterates share it)
-      pose_t_ = t;
-      wheel_ = motion_.at(t);
-      pose_ = solve_kinematics(m_.unit.linkage, wheel_.displacement_m, wheel_.velocity_m_s, false);
-    }
-    return derivatives(m_, unpack_state(m_, y), memory, wheel_.displacement_m, wheel_.velocity_m_s, pose_,
-                       with_forces);
-  }
-
-  void rhs(double t, std::span<const double> y, std::span<double> ydot) override {
-    const UnitEvaluation e = evaluate(t, y, false);
-    ydot[0] = e.rates.main_pressure_Pa_s;
-    ydot[1] = e.rates.accumulator_velocity_m_s;
-    if (n_ == 3) ydot[2] = e.rates.gas_temperature_K_s;
-  }
-
-  void roots(double /*t*/, std::span<const double> y, SolutionRate& rate, std::span<double> g) override {
-    ++evaluations;
-    const ValveInputs in = valve_inputs(m_, unpack_state(m_, y), memory);
-    const UnitRates along = unit_roots_need_rates(m_, memory, in) ? rates_of(rate.get()) : UnitRates{};
-    const auto r = unit_roots(m_, memory, in, along);
-    std::copy(r.begin(), r.end(), g.begin());
-  }
-
-  UnitRates rates_of(std::span<const double> ydot) const {
-    return UnitRates{ydot[0], ydot[1], n_ == 3 ? ydot[2] : 0.0};
-  }
-
-  ValveMemory memory;
-  long evaluations = 0;
-
- private:
-  const HydraulicModel& m_;
-  const WheelInput& motion_;
-  std::size_t n_;
-  double pose_t_ = std::numeric_limits<double>::quiet_NaN();
-  WheelState wheel_;
-  Kinematics pose_;
-};
-
-// The energy integrals: input work, damper and friction dissipation, oil
-// convected, gas heat.
-struct Energies {
-  std::array<double, 5> J{};
-  static std::array<double, 5> of(const UnitPowers& p) {
-    return {p.input_W, p.damper_W, p.friction_W, p.oil_convected_W, p.gas_heat_W};
-  }
-  // Simpson's rule over [a, b] from the powers at a, the midpoint and b.
-  void add(double a, double b, const UnitPowers& pa, const UnitPowers& pm, const UnitPowers& pb) {
-    const auto A = of(pa);
-    const auto M = of(pm);
-    const auto B = of(pb);
-    const double w = (b - a) / 6.0;
-    for (std::size_t i = 0; i < J.size(); ++i) J[i] += w * (A[i] + 4.0 * M[i] + B[i]);
-  }
-};
 
 TransientSample sample_of(double t, const UnitState& s, const UnitOutputs& o) {
   TransientSample x;
@@ -130,12 +63,6 @@ struct Extremes {
   }
 };
 
-void check_finite(double t, std::span<const double> y) {
-  for (const double v : y) {
-    if (!std::isfinite(v)) throw NumericalError(fmt::format("time-domain unit: a non-finite state at t = {:.9g} s", t));
-  }
-}
-
 }  // namespace
 
 std::vector<double> sample_times_s(const UnitParams& p, const WheelInput& motion) {
@@ -162,7 +89,7 @@ std::vector<double> sample_times_s(const UnitParams& p, const WheelInput& motion
 
 TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion, const TransientOptions& options) {
   const UnitParams& p = m.unit.params;
-  UnitDrive drive(m, motion);
+  UnitDrive drive(m);
   const std::size_t n = drive.size();
   const double t0 = motion.start_s();
   const double t_end = motion.end_s(p.simulation.cycles);
@@ -179,6 +106,16 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   for (std::size_t i = 0; i < n; ++i) io.absolute_tolerances.push_back(p.simulation.absolute_tolerance * scales[i]);
   io.max_step_s = motion.max_step_s();
   io.root_count = kUnitRootCount;
+
+  // The motion on its smooth piece from `piece_start` on: a linearly interpolated
+  // file has a kink at each sample, where the integration restarts (the
+  // steps ending there see the interval's line, its left limit).
+  double piece_start = t0;
+  const auto start_piece = [&](double t) {
+    piece_start = t;
+    drive.set_motion([&motion, t](double tt) { return motion.at_on_piece(tt, t); });
+  };
+  start_piece(t0);
 
   std::vector<double> y(n, 0.0);
   const UnitState rest = rest_state(m, motion.at(t0).displacement_m);
@@ -215,7 +152,7 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
       } else {
         integ.interpolate(ts, ys);
       }
-      check_finite(ts, ys);
+      check_finite_state(ts, ys);
       const UnitEvaluation e = drive.evaluate(ts, ys);
       look(ts, e);
       if (ts >= window_start || !options.window_samples_only) {
@@ -226,8 +163,8 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   // The energies, integrated along the solution from one return of the
   // integrator to the next (Simpson's rule, the midpoint from the dense
   // output), split at the window's start.
-  Energies energy;
-  Energies energy_at_window;
+  EnergyIntegrals energy;
+  EnergyIntegrals energy_at_window;
   std::vector<double> y_window;
   std::vector<double> ym(n);
   double t_a = t0;
@@ -261,9 +198,11 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
 
   if (!times.empty() && times.front() <= t0) emit(t0);
   while (true) {
-    const StepEnd end = integ.step(t_end);
+    const std::optional<double> kink = motion.next_kink_s(piece_start);
+    const double t_stop = kink && *kink < t_end ? *kink : t_end;
+    const StepEnd end = integ.step(t_stop);
     const double t = integ.time();
-    check_finite(t, integ.state());
+    check_finite_state(t, integ.state());
     if (integ.steps() > kMaxSteps) {
       throw NumericalError(fmt::format("time-domain unit: more than {} steps by t = {:.9g} s", kMaxSteps, t));
     }
@@ -272,41 +211,17 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
     UnitEvaluation e = drive.evaluate(t, ys);
     look(t, e);
     integrate_to(t, e.powers);
-    if (end == StepEnd::stop) break;
+    if (end == StepEnd::stop) {
+      if (t_stop >= t_end) break;
+      start_piece(t);  // a kink of the motion: the next interval's line from here
+      integ.restart(ys);
+      continue;
+    }
     if (end != StepEnd::root) continue;
-    const std::span<const int> found = integ.roots_found();
     integ.interpolate_rate(t, rates);
-    const UnitRates along = drive.rates_of(rates);
-    std::optional<std::size_t> root;
-    for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
-      if (found[r] != 0) root = r;
+    if (drive.apply_valve_events(t, ys, integ.roots_found(), drive.rates_of(rates), e, &result.events)) {
+      integ.restart(ys);
     }
-    if (!root) continue;  // no valve event (the main pressure fell below the vapour pressure): go on
-    // Apply the valve's event, then any that the new memory finds already
-    // passed at the same point (a safeguard: none in a smooth motion).
-    bool restart = false;
-    for (std::size_t k = 0;; ++k) {
-      if (k >= kMaxEventsPerStep) {
-        throw NumericalError(fmt::format("time-domain unit: the valve changes mode more than {} times at t = {:.9g} s "
-                                         "(chattering)",
-                                         kMaxEventsPerStep, t));
-      }
-      const ValveTransition tr = valve_transition(m, drive.memory, *root, e);
-      drive.memory = tr.memory;
-      restart = restart || tr.changes_rates;
-      e = drive.evaluate(t, ys);
-      for (std::size_t i = 0; i < tr.event_count; ++i) {
-        result.events.push_back(TransientEvent{tr.events[i], tr.direction, t, e.out.W_D_m, e.out.Q0_m3_s,
-                                               e.out.dp_Pa, e.out.s_dm_m, e.out.F_w_N});
-      }
-      const auto g = unit_roots(m, drive.memory, valve_inputs(e), along);
-      root.reset();
-      for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
-        if (g[r] > 0.0) root = r;
-      }
-      if (!root) break;
-    }
-    if (restart) integ.restart(ys);
   }
 
   // The energies over the window, and the stored energies at its ends.

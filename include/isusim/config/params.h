@@ -94,6 +94,12 @@ enum class MotionKind {
   file,   ///< a measured W_D(t) from a CSV file (t_s, W_D_m), shape-preserving spline
 };
 
+/// How a motion file's samples are joined (docs/model.md §11).
+enum class MotionInterpolation {
+  pchip,   ///< shape-preserving piecewise-cubic Hermite spline, its derivative the velocity
+  linear,  ///< straight lines, the velocity constant between two samples (what a co-simulation master feeds)
+};
+
 /// Prescribed wheel motion (Eq. 9-10) and the unit's travel.
 struct MotionParams {
   double full_jounce_m = 0;   ///< W_FJ, largest upward travel from SP
@@ -105,6 +111,7 @@ struct MotionParams {
   double frequency_end_Hz = 0;   ///< chirp: frequency at the end of the sweep
   double duration_s = 0;         ///< chirp: length of the sweep
   std::string file;              ///< file: path of the CSV with columns t_s, W_D_m
+  MotionInterpolation interpolation = MotionInterpolation::pchip;  ///< file: how the samples are joined
 };
 
 /// The oil of the unit (docs/model.md §11 for the time-domain keys).

@@ -12,13 +12,22 @@
 // in s, strictly increasing; displacement from SP in m, positive up). Every
 // error names the row (counted from the first row after the header) and the
 // line of the file.
+//
+// With motion.interpolation = "linear" the samples are joined by straight
+// lines instead, the velocity constant on each interval and discontinuous at
+// the samples (the motion a co-simulation master feeds when it sets position
+// and velocity at each communication point, docs/fmu.md). At a sample the
+// motion is that of the interval it starts; at_on_piece() gives the interval
+// ending there (its left limit), and the integration restarts at each sample.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "isusim/config/params.h"
 #include "isusim/motion/motion.h"
 
 namespace isusim {
@@ -48,13 +57,20 @@ MotionTable read_motion_file(const std::string& path);
 class TabulatedMotion {
  public:
   /// @throws InputError as parse_motion_csv for a table not built by it.
-  explicit TabulatedMotion(MotionTable table);
+  explicit TabulatedMotion(MotionTable table, MotionInterpolation interpolation = MotionInterpolation::pchip);
   ~TabulatedMotion();
   TabulatedMotion(const TabulatedMotion&) = delete;
   TabulatedMotion& operator=(const TabulatedMotion&) = delete;
 
   /// W_D and its derivative at t; t is clamped to [start_s(), end_s()].
   WheelState at(double t_s) const;
+  /// W_D and its derivative at t on the interval that contains `piece_s`
+  /// (linear: the interval's line, also at its end; pchip: as at()).
+  WheelState at_on_piece(double t_s, double piece_s) const;
+  /// Linear: the first sample time after t (the next kink of the motion), or
+  /// nullopt if there is none; pchip: nullopt (the spline is smooth).
+  std::optional<double> next_kink_s(double t_s) const;
+  MotionInterpolation interpolation() const { return interpolation_; }
   double start_s() const { return table_.t_s.front(); }
   double end_s() const { return table_.t_s.back(); }
   /// The shortest interval between two rows.
@@ -63,7 +79,10 @@ class TabulatedMotion {
 
  private:
   struct Spline;
+  std::size_t interval_of(double t_s) const;
   MotionTable table_;
+  MotionInterpolation interpolation_ = MotionInterpolation::pchip;
+  std::vector<double> slope_m_s_;  ///< linear: (W_{i+1} - W_i) / (t_{i+1} - t_i)
   double min_interval_s_ = 0;
   std::unique_ptr<const Spline> spline_;
 };

@@ -59,6 +59,13 @@ class WheelInput {
   MotionKind kind() const;
   /// W_D and dW_D/dt at t (a file's motion is clamped to its time span).
   WheelState at(double t_s) const;
+  /// The same on the smooth piece of the motion that contains `piece_s`: a
+  /// linearly interpolated file's interval (its line also at the end, the
+  /// left limit at the next sample); at() for every other motion.
+  WheelState at_on_piece(double t_s, double piece_s) const;
+  /// The first instant after t at which the velocity jumps (a sample of a
+  /// linearly interpolated file), where the integration restarts; nullopt if none.
+  std::optional<double> next_kink_s(double t_s) const;
   /// First instant of the motion (0, or a file's first time).
   double start_s() const;
   /// The period of a periodic motion (paper, sine).
@@ -68,7 +75,8 @@ class WheelInput {
   double end_s(int cycles) const;
   /// The largest integration step that still samples every feature of the
   /// input: a tenth of the shortest period (periodic and chirp motions), the
-  /// shortest interval between the samples of a file.
+  /// shortest interval between the samples of a spline file; 0 (no limit) for
+  /// a linear file, which has no feature between its kinks.
   double max_step_s() const;
   /// The largest frequency the motion contains (a file: 0).
   double max_frequency_Hz() const;

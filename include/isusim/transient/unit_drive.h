@@ -1,0 +1,83 @@
+// One time-domain unit as CVODE sees it (docs/model.md §11), shared by the
+// driver of a prescribed motion (transient.h) and the FMU (fmu/slave.h): the
+// unit's states, its valve memory, the wheel motion on the current smooth
+// piece, the valve's events applied where the root finding located them, and
+// the energy integrals along the computed solution.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "isusim/motion/motion.h"
+#include "isusim/transient/hydraulic_model.h"
+#include "isusim/transient/integrator.h"
+#include "isusim/transient/transient.h"
+
+namespace isusim {
+
+class UnitDrive final : public OdeSystem {
+ public:
+  /// W_D and dW_D/dt at t on the current smooth piece of the motion.
+  using Motion = std::function<WheelState(double)>;
+
+  explicit UnitDrive(const HydraulicModel& m) : m_(&m), n_(state_size(m)) {}
+
+  /// The motion from now on (a new piece: the pose cached for a time is dropped).
+  void set_motion(Motion motion);
+  std::size_t size() const { return n_; }
+  const HydraulicModel& model() const { return *m_; }
+
+  /// Every output at (t, y) with the current memory and motion.
+  UnitEvaluation evaluate(double t, std::span<const double> y, bool with_forces = true);
+
+  void rhs(double t, std::span<const double> y, std::span<double> ydot) override;
+  void roots(double t, std::span<const double> y, SolutionRate& rate, std::span<double> g) override;
+
+  UnitRates rates_of(std::span<const double> ydot) const;
+
+  /// At an integrator's return at a root: applies the valve's event (the
+  /// first valve function in `found`), then any the new memory finds already
+  /// passed at the same point, appending them to `events` if given; `e` is
+  /// re-evaluated with the memory after them. Returns whether the rates
+  /// changed (the integration must restart at t). No valve function in
+  /// `found` (the cavitation root): nothing changes.
+  /// @throws NumericalError if the valve changes mode more than a few times at one instant (chattering).
+  bool apply_valve_events(double t, std::span<const double> y, std::span<const int> found, const UnitRates& along,
+                          UnitEvaluation& e, std::vector<TransientEvent>* events);
+
+  ValveMemory memory;
+  long evaluations = 0;  ///< evaluations of the unit's derivatives (CVODE's, events, samples)
+
+ private:
+  const HydraulicModel* m_;
+  std::size_t n_;
+  Motion motion_;
+  double pose_t_ = std::numeric_limits<double>::quiet_NaN();
+  WheelState wheel_;
+  Kinematics pose_;
+};
+
+/// The energy integrals along a solution: input work, damper and friction
+/// dissipation, oil convected, gas heat (UnitPowers), J.
+struct EnergyIntegrals {
+  std::array<double, 5> J{};
+  static std::array<double, 5> of(const UnitPowers& p) {
+    return {p.input_W, p.damper_W, p.friction_W, p.oil_convected_W, p.gas_heat_W};
+  }
+  /// Simpson's rule over [a, b] from the powers at a, the midpoint and b.
+  void add(double a, double b, const UnitPowers& pa, const UnitPowers& pm, const UnitPowers& pb) {
+    const auto A = of(pa);
+    const auto M = of(pm);
+    const auto B = of(pb);
+    const double w = (b - a) / 6.0;
+    for (std::size_t i = 0; i < J.size(); ++i) J[i] += w * (A[i] + 4.0 * M[i] + B[i]);
+  }
+};
+
+/// @throws NumericalError naming the time if a component of y is not finite.
+void check_finite_state(double t_s, std::span<const double> y);
+
+}  // namespace isusim

@@ -1,0 +1,92 @@
+#include "isusim/transient/unit_drive.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <optional>
+
+#include "isusim/core/error.h"
+
+namespace isusim {
+namespace {
+// No instant of a smooth motion needs more valve events than this; more is chattering.
+constexpr std::size_t kMaxEventsPerStep = 8;
+}  // namespace
+
+void UnitDrive::set_motion(Motion motion) {
+  motion_ = std::move(motion);
+  pose_t_ = std::numeric_limits<double>::quiet_NaN();
+}
+
+UnitEvaluation UnitDrive::evaluate(double t, std::span<const double> y, bool with_forces) {
+  ++evaluations;
+  if (!(t == pose_t_)) {  // the motion and the linkage at t, once per time (Newton iterates share it)
+    pose_t_ = t;
+    wheel_ = motion_(t);
+    pose_ = solve_kinematics(m_->unit.linkage, wheel_.displacement_m, wheel_.velocity_m_s, false);
+  }
+  return derivatives(*m_, unpack_state(*m_, y), memory, wheel_.displacement_m, wheel_.velocity_m_s, pose_,
+                     with_forces);
+}
+
+void UnitDrive::rhs(double t, std::span<const double> y, std::span<double> ydot) {
+  const UnitEvaluation e = evaluate(t, y, false);
+  ydot[0] = e.rates.main_pressure_Pa_s;
+  ydot[1] = e.rates.accumulator_velocity_m_s;
+  if (n_ == 3) ydot[2] = e.rates.gas_temperature_K_s;
+}
+
+void UnitDrive::roots(double /*t*/, std::span<const double> y, SolutionRate& rate, std::span<double> g) {
+  ++evaluations;
+  const ValveInputs in = valve_inputs(*m_, unpack_state(*m_, y), memory);
+  const UnitRates along = unit_roots_need_rates(*m_, memory, in) ? rates_of(rate.get()) : UnitRates{};
+  const auto r = unit_roots(*m_, memory, in, along);
+  std::copy(r.begin(), r.end(), g.begin());
+}
+
+UnitRates UnitDrive::rates_of(std::span<const double> ydot) const {
+  return UnitRates{ydot[0], ydot[1], n_ == 3 ? ydot[2] : 0.0};
+}
+
+bool UnitDrive::apply_valve_events(double t, std::span<const double> y, std::span<const int> found,
+                                   const UnitRates& along, UnitEvaluation& e, std::vector<TransientEvent>* events) {
+  std::optional<std::size_t> root;
+  for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
+    if (found[r] != 0) root = r;
+  }
+  if (!root) return false;  // no valve event (the main pressure fell below the vapour pressure)
+  bool restart = false;
+  for (std::size_t k = 0;; ++k) {
+    if (k >= kMaxEventsPerStep) {
+      throw NumericalError(fmt::format("time-domain unit: the valve changes mode more than {} times at t = {:.9g} s "
+                                       "(chattering)",
+                                       kMaxEventsPerStep, t));
+    }
+    const ValveTransition tr = valve_transition(*m_, memory, *root, e);
+    memory = tr.memory;
+    restart = restart || tr.changes_rates;
+    e = evaluate(t, y);
+    if (events) {
+      for (std::size_t i = 0; i < tr.event_count; ++i) {
+        events->push_back(TransientEvent{tr.events[i], tr.direction, t, e.out.W_D_m, e.out.Q0_m3_s, e.out.dp_Pa,
+                                         e.out.s_dm_m, e.out.F_w_N});
+      }
+    }
+    // Any event the new memory finds already passed at the same point (a
+    // safeguard: none in a smooth motion).
+    const auto g = unit_roots(*m_, memory, valve_inputs(e), along);
+    root.reset();
+    for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
+      if (g[r] > 0.0) root = r;
+    }
+    if (!root) return restart;
+  }
+}
+
+void check_finite_state(double t, std::span<const double> y) {
+  for (const double v : y) {
+    if (!std::isfinite(v)) throw NumericalError(fmt::format("time-domain unit: a non-finite state at t = {:.9g} s", t));
+  }
+}
+
+}  // namespace isusim
