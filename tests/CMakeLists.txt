@@ -60,3 +60,13 @@ isusim_add_test(motion/test_motion_file)
 isusim_add_test(transient/test_integrator)
 isusim_add_test(transient/test_hydraulic_model)
 isusim_add_test(transient/test_transient)
+
+# The co-simulation FMU through its C interface (docs/fmu.md): a driver of our
+# own dlopen()s the unzipped archive's binary; modelDescription.xml against the
+# standard's XSD (data/fmi/); the independent importer fmusim where it exists.
+isusim_add_test(fmu/test_fmu)
+add_dependencies(test_fmu isusim isusim_fmu)
+target_link_libraries(test_fmu PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(test_fmu PRIVATE ISUSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           $<$<BOOL:${ISUSIM_SANITIZE}>:ISUSIM_SANITIZE_BUILD>)
+set_tests_properties(${test_fmu_TESTS} PROPERTIES TIMEOUT 300)

@@ -199,15 +199,20 @@ StepReport Slave::do_step(double t, double h) {
       }
       t_a = tt;
       p_a = e.powers;
-      if (end == StepEnd::stop) break;
-      if (end != StepEnd::root) continue;
-      if (integ.roots_found()[kCavitationRoot] != 0 && !cavitation) {
-        cavitation = true;
-        report.cavitation = true;
-        report.cavitation_time_s = tt;
+      bool restart = false;
+      if (end == StepEnd::root) {
+        if (integ.roots_found()[kCavitationRoot] != 0 && !cavitation) {
+          cavitation = true;
+          report.cavitation = true;
+          report.cavitation_time_s = tt;
+        }
+        integ.interpolate_rate(tt, rates);
+        restart = drive.apply_valve_events(tt, ys, integ.roots_found(), drive.rates_of(rates), e, nullptr);
       }
-      integ.interpolate_rate(tt, rates);
-      if (drive.apply_valve_events(tt, ys, integ.roots_found(), drive.rates_of(rates), e, nullptr)) integ.restart(ys);
+      // The end of the step (an event located at it is applied first; the
+      // next step restarts the integration anyway).
+      if (end == StepEnd::stop || tt >= t_end) break;
+      if (restart) integ.restart(ys);
     }
     state_.t_s = integ.time();
     state_.y = ys;

@@ -211,17 +211,20 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
     UnitEvaluation e = drive.evaluate(t, ys);
     look(t, e);
     integrate_to(t, e.powers);
-    if (end == StepEnd::stop) {
+    bool restart = false;
+    if (end == StepEnd::root) {
+      integ.interpolate_rate(t, rates);
+      restart = drive.apply_valve_events(t, ys, integ.roots_found(), drive.rates_of(rates), e, &result.events);
+    }
+    // The stop time reached (an event located at it is applied first).
+    if (end == StepEnd::stop || t >= t_stop) {
       if (t_stop >= t_end) break;
       start_piece(t);  // a kink of the motion: the next interval's line from here
       integ.restart(ys);
+      p_a = drive.evaluate(t, ys).powers;  // the input power jumps with the velocity
       continue;
     }
-    if (end != StepEnd::root) continue;
-    integ.interpolate_rate(t, rates);
-    if (drive.apply_valve_events(t, ys, integ.roots_found(), drive.rates_of(rates), e, &result.events)) {
-      integ.restart(ys);
-    }
+    if (restart) integ.restart(ys);
   }
 
   // The energies over the window, and the stored energies at its ends.
