@@ -12,7 +12,7 @@ set(ISUSIM_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/isusim)
 
 # NO_EXTRAS: no LTO (its serial-compilation notice would be the only warning of the build).
 pybind11_add_module(_isusim MODULE NO_EXTRAS src/module.cpp src/bind_config.cpp src/bind_studies.cpp
-                     src/bind_transient.cpp src/bind_design.cpp)
+                     src/bind_transient.cpp src/bind_design.cpp src/bind_fmu.cpp)
 target_link_libraries(_isusim PRIVATE isusim::core isusim_warnings)
 set_target_properties(_isusim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ISUSIM_PY_PACKAGE_DIR})
 
@@ -28,6 +28,7 @@ foreach(src IN LISTS ISUSIM_PY_SOURCES)
   list(APPEND ISUSIM_PY_COPIES ${ISUSIM_PY_PACKAGE_DIR}/${name})
 endforeach()
 add_custom_target(isusim_python ALL DEPENDS _isusim ${ISUSIM_PY_COPIES})
+add_dependencies(isusim_python isusim_fmu)  # isusim.fmu() packs its binary
 
 # Installed as P/lib/python3/dist-packages/isusim (Debian's place for Python 3
 # packages of every version): PYTHONPATH=P/lib/python3/dist-packages.
@@ -50,7 +51,8 @@ if(ISUSIM_BUILD_TESTS)
                    ${CMAKE_SOURCE_DIR}/tests/python/test_bindings.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_parity.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_python_api.py
-                   ${CMAKE_SOURCE_DIR}/tests/python/test_calibration_plot.py)
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_calibration_plot.py
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_fmu.py)
   # The paper reproduction runs into a temporary folder and writes every file.
   add_test(NAME python_paper_smoke
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider

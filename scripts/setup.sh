@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-pandas
   clang-14 libclang-rt-14-dev
+  unzip libxml2-utils  # the FMU test: unpack the archive, validate modelDescription.xml against the FMI schema
 )
 if [ "${1:-}" = "--web" ]; then
   packages+=(emscripten node-acorn chromium)

@@ -55,6 +55,7 @@ __all__ = [
     "bench_loops",
     "design",
     "transient",
+    "fmu",
     "response",
     "force_velocity",
     "stiffening_finding",
@@ -513,3 +514,7 @@ from .transient import (  # noqa: E402
     stiffening_finding,
     transient,
 )
+
+# The unit as a co-simulation FMU (docs/fmu.md).
+from .fmu import fmu  # noqa: E402
+

@@ -15,6 +15,7 @@ void bind_config(py::module_& m);
 void bind_studies(py::module_& m);
 void bind_transient(py::module_& m);
 void bind_design(py::module_& m);
+void bind_fmu(py::module_& m);
 }  // namespace isusim::python
 
 PYBIND11_MODULE(_isusim, m) {
@@ -31,4 +32,5 @@ PYBIND11_MODULE(_isusim, m) {
   isusim::python::bind_studies(m);
   isusim::python::bind_transient(m);
   isusim::python::bind_design(m);
+  isusim::python::bind_fmu(m);
 }
