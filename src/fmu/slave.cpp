@@ -107,7 +107,7 @@ void Slave::exit_initialization() {
     if (!set_[i]) continue;
     const Variable& v = variables_[i];
     std::string text = v.type == ValueType::int32 ? fmt::format("{}", static_cast<long>(values_[i]))
-                                                  : fmt::format("{:.17g}", values_[i]);
+                                                  : units::format_number(values_[i]);
     if (!units::si_unit(v.dimension).empty()) text += fmt::format(" {}", units::si_unit(v.dimension));
     cfg.set_value(v.key, text, "FMU parameter");
   }
