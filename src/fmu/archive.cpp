@@ -80,6 +80,16 @@ std::string unit_definitions(const std::vector<Variable>& vars) {
   return out;
 }
 
+// The elements after the interface type, the same in both versions.
+std::string common_elements(const std::vector<Variable>& vars) {
+  return unit_definitions(vars) +
+         "  <LogCategories>\n"
+         "    <Category name=\"logStatusWarning\" description=\"states outside the model's validity (cavitation)\"/>\n"
+         "    <Category name=\"logStatusError\" description=\"rejected parameters, inputs and failed steps\"/>\n"
+         "  </LogCategories>\n"
+         "  <DefaultExperiment startTime=\"0\" stepSize=\"0.001\"/>\n";
+}
+
 std::string_view causality_name(Causality c) {
   switch (c) {
     case Causality::independent: return "independent";
@@ -119,12 +129,7 @@ std::string fmi3_description(const std::vector<Variable>& vars, std::string_view
       "  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" "
       "canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\"/>\n",
       kModelIdentifier);
-  x += unit_definitions(vars);
-  x += "  <LogCategories>\n"
-       "    <Category name=\"logStatusWarning\" description=\"states outside the model's validity (cavitation)\"/>\n"
-       "    <Category name=\"logStatusError\" description=\"rejected parameters, inputs and failed steps\"/>\n"
-       "  </LogCategories>\n";
-  x += "  <DefaultExperiment startTime=\"0\" stepSize=\"0.001\"/>\n";
+  x += common_elements(vars);
   x += "  <ModelVariables>\n";
   for (const Variable& v : vars) {
     const std::string_view element = v.type == ValueType::int32 ? "Int32" : "Float64";
@@ -157,12 +162,7 @@ std::string fmi2_description(const std::vector<Variable>& vars, std::string_view
       "  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" "
       "canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\"/>\n",
       kModelIdentifier);
-  x += unit_definitions(vars);
-  x += "  <LogCategories>\n"
-       "    <Category name=\"logStatusWarning\" description=\"states outside the model's validity (cavitation)\"/>\n"
-       "    <Category name=\"logStatusError\" description=\"rejected parameters, inputs and failed steps\"/>\n"
-       "  </LogCategories>\n";
-  x += "  <DefaultExperiment startTime=\"0\" stepSize=\"0.001\"/>\n";
+  x += common_elements(vars);
   x += "  <ModelVariables>\n";
   std::vector<std::size_t> outputs;  // 1-based indices
   for (std::size_t i = 0; i < vars.size(); ++i) {

@@ -8,7 +8,6 @@
 using isusim::InputError;
 using isusim::fmu::Instance;
 using isusim::fmu::Severity;
-using isusim::fmu::SlaveState;
 using isusim::fmu::guarded;
 
 namespace {
@@ -147,58 +146,30 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference[], size_t nvr
 }
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate* FMUstate) {
-  return call(c, "fmi2GetFMUstate", [&](Instance& inst) {
-    if (!FMUstate) throw InputError("FMUstate is NULL");
-    if (*FMUstate) {
-      *static_cast<SlaveState*>(*FMUstate) = inst.slave->state();
-    } else {
-      *FMUstate = new SlaveState(inst.slave->state());
-    }
-  });
+  return call(c, "fmi2GetFMUstate", [&](Instance& inst) { isusim::fmu::save_state(*inst.slave, FMUstate); });
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
-  return call(c, "fmi2SetFMUstate", [&](Instance& inst) {
-    if (!FMUstate) throw InputError("FMUstate is NULL");
-    inst.slave->set_state(*static_cast<const SlaveState*>(FMUstate));
-  });
+  return call(c, "fmi2SetFMUstate", [&](Instance& inst) { isusim::fmu::restore_state(*inst.slave, FMUstate); });
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate* FMUstate) {
-  return call(c, "fmi2FreeFMUstate", [&](Instance&) {
-    if (!FMUstate) return;
-    delete static_cast<SlaveState*>(*FMUstate);
-    *FMUstate = nullptr;
-  });
+  return call(c, "fmi2FreeFMUstate", [&](Instance&) { isusim::fmu::free_state(FMUstate); });
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t* size) {
-  return call(c, "fmi2SerializedFMUstateSize", [&](Instance&) {
-    if (!FMUstate || !size) throw InputError("FMUstate or size is NULL");
-    *size = isusim::fmu::serialize(*static_cast<const SlaveState*>(FMUstate)).size();
-  });
+  return call(c, "fmi2SerializedFMUstateSize", [&](Instance&) { isusim::fmu::serialized_state_size(FMUstate, size); });
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size) {
-  return call(c, "fmi2SerializeFMUstate", [&](Instance&) {
-    if (!FMUstate || !serializedState) throw InputError("FMUstate or serializedState is NULL");
-    const auto bytes = isusim::fmu::serialize(*static_cast<const SlaveState*>(FMUstate));
-    if (size < bytes.size()) throw InputError(fmt::format("{} bytes given, {} needed", size, bytes.size()));
-    for (std::size_t i = 0; i < bytes.size(); ++i) serializedState[i] = static_cast<fmi2Byte>(bytes[i]);
-  });
+  return call(c, "fmi2SerializeFMUstate",
+              [&](Instance&) { isusim::fmu::serialize_state(FMUstate, serializedState, size); });
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate* FMUstate) {
-  return call(c, "fmi2DeSerializeFMUstate", [&](Instance&) {
-    if (!serializedState || !FMUstate) throw InputError("serializedState or FMUstate is NULL");
-    auto s = isusim::fmu::deserialize(reinterpret_cast<const std::uint8_t*>(serializedState), size);
-    if (*FMUstate) {
-      *static_cast<SlaveState*>(*FMUstate) = std::move(s);
-    } else {
-      *FMUstate = new SlaveState(std::move(s));
-    }
-  });
+  return call(c, "fmi2DeSerializeFMUstate",
+              [&](Instance&) { isusim::fmu::deserialize_state(serializedState, size, FMUstate); });
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference[], size_t,

@@ -9,7 +9,6 @@ using isusim::InputError;
 using isusim::fmu::Instance;
 using isusim::fmu::Severity;
 using isusim::fmu::Slave;
-using isusim::fmu::SlaveState;
 using isusim::fmu::guarded;
 
 namespace {
@@ -208,58 +207,31 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
 }
 
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState* FMUState) {
-  return call(instance, "fmi3GetFMUState", [&](Instance& inst) {
-    if (!FMUState) throw InputError("FMUState is NULL");
-    if (*FMUState) {
-      *static_cast<SlaveState*>(*FMUState) = inst.slave->state();
-    } else {
-      *FMUState = new SlaveState(inst.slave->state());
-    }
-  });
+  return call(instance, "fmi3GetFMUState", [&](Instance& inst) { isusim::fmu::save_state(*inst.slave, FMUState); });
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
-  return call(instance, "fmi3SetFMUState", [&](Instance& inst) {
-    if (!FMUState) throw InputError("FMUState is NULL");
-    inst.slave->set_state(*static_cast<const SlaveState*>(FMUState));
-  });
+  return call(instance, "fmi3SetFMUState", [&](Instance& inst) { isusim::fmu::restore_state(*inst.slave, FMUState); });
 }
 
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState* FMUState) {
-  return call(instance, "fmi3FreeFMUState", [&](Instance&) {
-    if (!FMUState) return;
-    delete static_cast<SlaveState*>(*FMUState);
-    *FMUState = nullptr;
-  });
+  return call(instance, "fmi3FreeFMUState", [&](Instance&) { isusim::fmu::free_state(FMUState); });
 }
 
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t* size) {
-  return call(instance, "fmi3SerializedFMUStateSize", [&](Instance&) {
-    if (!FMUState || !size) throw InputError("FMUState or size is NULL");
-    *size = isusim::fmu::serialize(*static_cast<const SlaveState*>(FMUState)).size();
-  });
+  return call(instance, "fmi3SerializedFMUStateSize",
+              [&](Instance&) { isusim::fmu::serialized_state_size(FMUState, size); });
 }
 
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[], size_t size) {
-  return call(instance, "fmi3SerializeFMUState", [&](Instance&) {
-    if (!FMUState || !serializedState) throw InputError("FMUState or serializedState is NULL");
-    const auto bytes = isusim::fmu::serialize(*static_cast<const SlaveState*>(FMUState));
-    if (size < bytes.size()) throw InputError(fmt::format("{} bytes given, {} needed", size, bytes.size()));
-    std::copy(bytes.begin(), bytes.end(), serializedState);
-  });
+  return call(instance, "fmi3SerializeFMUState",
+              [&](Instance&) { isusim::fmu::serialize_state(FMUState, serializedState, size); });
 }
 
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
                                    fmi3FMUState* FMUState) {
-  return call(instance, "fmi3DeserializeFMUState", [&](Instance&) {
-    if (!serializedState || !FMUState) throw InputError("serializedState or FMUState is NULL");
-    auto s = isusim::fmu::deserialize(serializedState, size);
-    if (*FMUState) {
-      *static_cast<SlaveState*>(*FMUState) = std::move(s);
-    } else {
-      *FMUState = new SlaveState(std::move(s));
-    }
-  });
+  return call(instance, "fmi3DeserializeFMUState",
+              [&](Instance&) { isusim::fmu::deserialize_state(serializedState, size, FMUState); });
 }
 
 fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference[], size_t,

@@ -1,5 +1,6 @@
 #include "instance.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
@@ -61,6 +62,48 @@ Slave* make_slave(const std::string& resources, bool is_uri, const char* token) 
                                  token ? token : "(none)", expected));
   }
   return new Slave(toml, "resources/config.toml");
+}
+
+void save_state(const Slave& slave, void** state) {
+  if (!state) throw InputError("the FMU state pointer is NULL");
+  if (*state) {
+    *static_cast<SlaveState*>(*state) = slave.state();
+  } else {
+    *state = new SlaveState(slave.state());
+  }
+}
+
+void restore_state(Slave& slave, const void* state) {
+  if (!state) throw InputError("the FMU state is NULL");
+  slave.set_state(*static_cast<const SlaveState*>(state));
+}
+
+void free_state(void** state) {
+  if (!state) return;
+  delete static_cast<SlaveState*>(*state);
+  *state = nullptr;
+}
+
+void serialized_state_size(const void* state, std::size_t* size) {
+  if (!state || !size) throw InputError("the FMU state or the size is NULL");
+  *size = serialize(*static_cast<const SlaveState*>(state)).size();
+}
+
+void serialize_state(const void* state, void* bytes, std::size_t size) {
+  if (!state || !bytes) throw InputError("the FMU state or the serialized state is NULL");
+  const auto b = serialize(*static_cast<const SlaveState*>(state));
+  if (size < b.size()) throw InputError(fmt::format("{} bytes given, {} needed", size, b.size()));
+  std::copy(b.begin(), b.end(), static_cast<std::uint8_t*>(bytes));
+}
+
+void deserialize_state(const void* bytes, std::size_t size, void** state) {
+  if (!bytes || !state) throw InputError("the serialized state or the FMU state pointer is NULL");
+  SlaveState s = deserialize(static_cast<const std::uint8_t*>(bytes), size);
+  if (*state) {
+    *static_cast<SlaveState*>(*state) = std::move(s);
+  } else {
+    *state = new SlaveState(std::move(s));
+  }
 }
 
 }  // namespace isusim::fmu

@@ -47,6 +47,19 @@ std::string read_resource_config(const std::string& resources, bool is_uri);
 /// its modelDescription.xml. @throws InputError.
 Slave* make_slave(const std::string& resources, bool is_uri, const char* token);
 
+// The FMU state behind an FMI state pointer (a heap SlaveState).
+/// *state = the slave's state (a new one if *state is NULL). @throws InputError if state is NULL.
+void save_state(const Slave& slave, void** state);
+/// @throws InputError if state is NULL or the slave refuses it.
+void restore_state(Slave& slave, const void* state);
+void free_state(void** state);
+/// @throws InputError if state or size is NULL.
+void serialized_state_size(const void* state, std::size_t* size);
+/// @throws InputError for NULL pointers or too small a buffer.
+void serialize_state(const void* state, void* bytes, std::size_t size);
+/// *state = the state in the bytes (a new one if *state is NULL). @throws InputError.
+void deserialize_state(const void* bytes, std::size_t size, void** state);
+
 /// Runs f; an exception is logged on `inst` naming the function and becomes
 /// Severity::error. f returns the severity of its success.
 template <class F>

@@ -62,6 +62,10 @@ void Slave::set_float64(std::uint32_t ref, double value) {
     outputs_valid_ = false;
     return;
   }
+  set_parameter(v, value);
+}
+
+void Slave::set_parameter(const Variable& v, double value) {
   if (v.causality != Causality::parameter) {
     throw InputError(fmt::format("{} is an {} and cannot be set", describe(v),
                                  v.causality == Causality::output ? "output" : "independent variable"));
@@ -79,15 +83,7 @@ void Slave::set_float64(std::uint32_t ref, double value) {
 void Slave::set_int32(std::uint32_t ref, std::int32_t value) {
   const Variable& v = variable(ref);
   if (v.type != ValueType::int32) throw InputError(fmt::format("{} is not an Int32 variable", describe(v)));
-  if (v.causality != Causality::parameter) throw InputError(fmt::format("{} is an output and cannot be set", describe(v)));
-  if (phase_ != Phase::instantiated && phase_ != Phase::initialization) {
-    throw InputError(fmt::format("{} = {}: parameters can be set only before the end of the initialisation",
-                                 describe(v), value));
-  }
-  const auto i = static_cast<std::size_t>(&v - variables_.data());
-  values_[i] = value;
-  set_[i] = true;
-  outputs_valid_ = false;
+  set_parameter(v, value);
 }
 
 void Slave::enter_initialization(double start_time_s) {

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "isusim/config/config.h"
+#include "isusim/fmu/archive.h"
 #include "isusim/fmu/fmi_functions.h"
 #include "isusim/motion/motion.h"
 #include "isusim/motion/motion_file.h"
@@ -461,6 +462,22 @@ TEST(FmuArchive, ModelDescriptionValidAgainstTheStandardsSchema) {
     for (const char* unit : {"name=\"m\"", "name=\"m/s\"", "name=\"N\"", "name=\"Pa\"", "name=\"m3/s\"", "name=\"J\""}) {
       EXPECT_NE(xml.find(std::string("<Unit ") + unit), std::string::npos) << unit;
     }
+  }
+}
+
+TEST(FmuArchive, Crc32OfTheStandardCheckString) {
+  // The check value of CRC-32 (ISO 3309, as zip uses it) for the ASCII digits 1 to 9.
+  const std::string digits = "123456789";
+  EXPECT_EQ(isusim::fmu::crc32(reinterpret_cast<const std::uint8_t*>(digits.data()), digits.size()), 0xCBF43926U);
+}
+
+TEST(FmuArchive, AnEditedConfigurationIsRefusedAtInstantiation) {
+  for (const int version : {3, 2}) {
+    Archive a = make_fmu(version, "", "token");
+    a.token[1] = a.token[1] == '0' ? '1' : '0';
+    const auto d = open(version, a, "token");
+    EXPECT_FALSE(d->ok());
+    EXPECT_NE(joined(d->log).find("does not match"), std::string::npos) << joined(d->log);
   }
 }
 

@@ -15,7 +15,7 @@ prefix="$tmp/prefix"
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log"
 for f in lib/libisusim_core.so include/isusim/config/config.h include/isusim/quasistatic/cycle.h \
          lib/cmake/isusim/isusimConfig.cmake lib/cmake/isusim/isusimTargets.cmake bin/isusim \
-         share/doc/isusim/LICENSE; do
+         share/doc/isusim/LICENSE lib/isusim/isusim-fmu.so; do
   [ -e "$prefix/$f" ] || { echo "install: $f missing from the installed tree" >&2; exit 1; }
 done
 
@@ -33,6 +33,11 @@ grep -qF "$prefix/lib/libisusim_core.so" <<<"$libs" ||
 "$tmp/consumer/consumer"
 
 "$prefix/bin/isusim" cycle --no-samples --json -o "$tmp/out" >"$tmp/cycle.json"
+# The installed command line packs the installed FMU binary (byte for byte), not the build tree's.
+"$prefix/bin/isusim" fmu -o "$tmp/isu.fmu" --json >"$tmp/fmu.json"
+(cd "$tmp" && unzip -q -o isu.fmu binaries/x86_64-linux/isusim.so) &&
+  cmp -s "$tmp/binaries/x86_64-linux/isusim.so" "$prefix/lib/isusim/isusim-fmu.so" ||
+  { echo "install: the installed isusim fmu did not pack lib/isusim/isusim-fmu.so" >&2; exit 1; }
 
 if [ -n "$python" ]; then
   PYTHONPATH="$prefix/lib/python3/dist-packages" PREFIX="$prefix" "$python" -c '

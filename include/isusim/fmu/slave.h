@@ -95,6 +95,7 @@ class Slave {
 
  private:
   const Variable& variable(std::uint32_t ref) const;
+  void set_parameter(const Variable& v, double value);
   void evaluate_outputs();
 
   std::string config_toml_;
