@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "isusim/config/config.h"
@@ -21,6 +23,12 @@ struct StudyResult {
   nlohmann::ordered_json summary;
   std::map<std::string, Table> tables;  ///< file stem -> table ("spring", "damper", "cycle", "events", ...)
 };
+
+/// The files of a result, as the command `command` writes them into its folder:
+/// each table as <stem>.csv, then the summary as <command>.json (indented, a
+/// final newline). Shared by the command line and isusim.distributed, whose
+/// files are byte for byte the same. @throws NumericalError as Table::write_csv.
+std::vector<std::pair<std::string, std::string>> result_files(std::string_view command, const StudyResult& result);
 
 /// The disc-spring stack: characteristic from free to flat (`points` rows),
 /// pre-load, flat force, stresses; with `at_deflection_m`, one spring evaluated there.
@@ -64,6 +72,35 @@ void check_sweep_axes(const config::Config& base, const std::vector<SweepAxis>& 
 
 /// Column names of the sweep table for these axes.
 std::vector<std::string> sweep_columns(const std::vector<SweepAxis>& axes);
+
+/// The row of case `index` of the product (the last axis varies fastest): the
+/// case number, the axes' values in SI (choice words as text), then the status
+/// and results, or status "error" and the message (the result cells empty).
+std::vector<Cell> sweep_case(const config::Config& base, const std::vector<SweepAxis>& axes, std::size_t index);
+
+/// A sweep row as one line of sweep.csv (no newline): what `isusim sweep`
+/// writes and what the distributed sweep's workers return.
+/// @throws NumericalError naming the column if a number is not finite.
+std::string sweep_csv_line(const std::vector<Cell>& row, const std::vector<std::string>& columns);
+
+/// The cases [first, first + count) of a sweep as the lines of sweep.csv.
+struct SweepChunk {
+  std::string csv;  ///< one line per case, each ending in "\n", in case order
+  std::size_t ok = 0;
+  std::size_t failed = 0;
+  struct Failure {
+    std::size_t index;
+    std::string reason;
+  };
+  std::vector<Failure> failures;  ///< the first `max_failures` failed cases of the chunk
+};
+
+/// Computes one chunk of a sweep on the calling thread; the axes must have
+/// passed check_sweep_axes. A chunk's lines are those of the same cases of the
+/// whole sweep, however the cases are split.
+/// @throws InputError if the range is not within the product.
+SweepChunk sweep_chunk(const config::Config& base, const std::vector<SweepAxis>& axes, std::size_t first,
+                       std::size_t count, std::size_t max_failures = 5);
 
 /// Runs the Cartesian product of the axes over `base` on `threads` threads.
 /// Rows are delivered to `sink` in case order (whatever the thread count);
