@@ -192,6 +192,14 @@ Archive make_fmu(int version, const std::string& sets, const std::string& tag) {
   return a;
 }
 
+// The archive of the built-in configuration, made once per FMI version for the tests that do not edit it.
+const Archive& default_fmu(int version) {
+  static std::map<int, Archive> archives;
+  auto it = archives.find(version);
+  if (it == archives.end()) it = archives.emplace(version, make_fmu(version, "", "default")).first;
+  return it->second;
+}
+
 // ---- A small importer of our own -------------------------------------------
 
 template <class F>
@@ -481,14 +489,15 @@ TEST(FmuArchive, AnEditedConfigurationIsRefusedAtInstantiation) {
   }
 }
 
-TEST(FmuCoSimulation, ForceEqualsTransientAtEveryCommunicationPoint) {
-  for (const double h : {1e-3, 1e-2}) {
+// F_w of both FMI versions against isusim transient on every case, at communication step h.
+static void force_equals_transient(double h) {
+  {
     for (const Case& c : cases()) {
       const GridMotion m = c.motion(h);
       const Reference ref = transient_reference(m, h, "", "equal");
       ASSERT_EQ(ref.t.size(), m.t.size()) << c.name;
       for (const int version : {3, 2}) {
-        const Archive a = make_fmu(version, "", "equal");
+        const Archive& a = default_fmu(version);
         const auto d = open(version, a, "equal");
         ASSERT_TRUE(d->ok()) << joined(d->log);
         const auto start = std::chrono::steady_clock::now();
@@ -506,11 +515,15 @@ TEST(FmuCoSimulation, ForceEqualsTransientAtEveryCommunicationPoint) {
   }
 }
 
+TEST(FmuCoSimulation, ForceEqualsTransientAtEveryCommunicationPointWith1msSteps) { force_equals_transient(1e-3); }
+
+TEST(FmuCoSimulation, ForceEqualsTransientAtEveryCommunicationPointWith10msSteps) { force_equals_transient(1e-2); }
+
 TEST(FmuCoSimulation, TwoInstancesWithDifferentOrificesInOneProcess) {
   const double h = 1e-2;
   const GridMotion m = paper_motion(1.0, h);
   for (const int version : {3, 2}) {
-    const Archive a = make_fmu(version, "", "two");
+    const Archive& a = default_fmu(version);
     const auto small = open(version, a, "d1 = 3 mm");
     const auto large = open(version, a, "d1 = 5 mm");
     ASSERT_TRUE(small->ok() && large->ok());
@@ -540,7 +553,7 @@ TEST(FmuCoSimulation, StateSavedAtOneSecondReproducesTheContinuationBitForBit) {
   const std::size_t k1 = 1000;  // t = 1 s
   ASSERT_DOUBLE_EQ(m.t[k1], 1.0);
   for (const int version : {3, 2}) {
-    const Archive a = make_fmu(version, "", "state");
+    const Archive& a = default_fmu(version);
     const auto d = open(version, a, "state");
     initialise(*d, a, m);
     for (std::size_t k = 0; k < k1; ++k) advance(*d, a, m, k);
@@ -570,7 +583,7 @@ TEST(FmuCoSimulation, StateSavedAtOneSecondReproducesTheContinuationBitForBit) {
 
 TEST(FmuCoSimulation, ParameterOutsideItsRangeIsRejectedAtInitialisation) {
   for (const int version : {3, 2}) {
-    const Archive a = make_fmu(version, "", "bad");
+    const Archive& a = default_fmu(version);
     const auto d = open(version, a, "bad");
     ASSERT_EQ(d->set_real(a.refs.at("damper.orifice_diameter"), 0.1), 0);  // 100 mm: above 50 mm
     ASSERT_EQ(d->enter_initialization(0.0), 0);
