@@ -413,6 +413,8 @@ TEST(KeyWalk, ChoiceKeysRejectOtherWordsAndListTheChoices) {
       // A word can make a required key apply: give it (motion.kind = "file" needs motion.file).
       const CliRun ok = key == "motion.kind" && word == "file"
                             ? config_with({key + "=" + word, "motion.file=road.csv"})
+                        : key == "motion.interpolation"  // applies to a file, which needs its name
+                            ? config_with({"motion.kind=file", "motion.file=road.csv", key + "=" + word})
                             : config_for(k, key + "=" + word);
       EXPECT_EQ(ok.code, 0) << key << "=" << word << ": " << ok.out;
       EXPECT_TRUE(contains(ok.out, k.key.substr(k.key.find('.') + 1).data() + std::string(" = \"") + word + "\""))
