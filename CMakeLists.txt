@@ -39,15 +39,17 @@ if(ISUSIM_BUILD_FUZZ)
 endif()
 
 # The library, one folder per layer (docs/model.md): core (units, conventions,
-# errors), config (the validated parameters), unit (the physical parts of the
+# errors, FFT), config (the validated parameters), unit (the physical parts of the
 # suspension unit), motion (prescribed wheel motions), quasistatic (stepping the
-# quasi-static cycle), studies (what the commands compute), io (tables and files).
+# quasi-static cycle), terrain (course profiles), ride (ride metrics), studies
+# (what the commands compute), io (tables and files).
 # Compiled once (position-independent objects) into the static isusim_core, which
 # the command line, the tests and the Python extension link, and into the shared
 # libisusim_core that `cmake --install` installs for other projects (see below).
 add_library(isusim_objects OBJECT
   src/core/units.cpp
   src/core/number.cpp
+  src/core/fft.cpp
   src/config/config.cpp
   src/unit/disc_spring.cpp
   src/unit/damper.cpp
@@ -62,6 +64,13 @@ add_library(isusim_objects OBJECT
   src/studies/bench_data.cpp
   src/studies/calibration.cpp
   src/studies/gas.cpp
+  src/studies/terrain.cpp
+  src/terrain/profile.cpp
+  src/terrain/profile_csv.cpp
+  src/terrain/spectrum.cpp
+  src/terrain/roughness.cpp
+  src/terrain/course.cpp
+  src/ride/ride_metrics.cpp
   src/io/table.cpp
   src/io/atomic_file.cpp
 )
@@ -96,6 +105,8 @@ add_executable(isusim
   apps/isusim/cmd_sweep.cpp
   apps/isusim/cmd_calibrate.cpp
   apps/isusim/cmd_gas.cpp
+  apps/isusim/cmd_terrain.cpp
+  apps/isusim/course_options.cpp
 )
 target_link_libraries(isusim PRIVATE isusim::core CLI11::CLI11 isusim_warnings)
 target_compile_definitions(isusim PRIVATE ISUSIM_VERSION="${PROJECT_VERSION}")

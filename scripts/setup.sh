@@ -12,6 +12,7 @@ packages=(
   libboost-dev libboost-math-dev libeigen3-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-pandas
+  python3-scipy
   clang-14 libclang-rt-14-dev
 )
 if [ "${1:-}" = "--web" ]; then

@@ -26,6 +26,11 @@ isusim_add_test(studies/test_calibration)
 isusim_add_test(studies/test_studies)
 isusim_add_test(io/test_atomic_file)
 isusim_add_test(unit/test_gas_spring)
+isusim_add_test(core/test_fft)
+isusim_add_test(terrain/test_profile)
+isusim_add_test(terrain/test_profile_csv)
+isusim_add_test(terrain/test_course)
+isusim_add_test(ride/test_ride_metrics)
 
 # Bad input through the command line and the configuration reference.
 isusim_add_test(cli/test_bad_input)

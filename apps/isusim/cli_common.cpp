@@ -59,7 +59,8 @@ Shown show(const std::string& key, const nlohmann::ordered_json& v) {
     std::string_view unit;
   };
   static constexpr Suffix kSuffixes[] = {
-      {"_m3_s", 60000.0, "L/min"}, {"_Pa", 1e-6, "MPa"}, {"_N_m", 1e-3, "kN/m"}, {"_m_s", 1.0, "m/s"},
+      {"_cycles_per_m", 1.0, "cycles/m"}, {"_m3_s", 60000.0, "L/min"}, {"_m3", 1e6, "1e-6 m^3"},
+      {"_Pa", 1e-6, "MPa"}, {"_N_m", 1e-3, "kN/m"}, {"_m_s", 1.0, "m/s"},
       {"_m", 1e3, "mm"},           {"_N", 1.0, "N"},     {"_J", 1.0, "J"},      {"_s", 1.0, "s"},
       {"_Hz", 1.0, "Hz"},          {"_K", 1.0, "K"},     {"_kg_m3", 1.0, "kg/m^3"},
   };

@@ -148,5 +148,6 @@ void add_static_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_gas_command(CLI::App& app);
+void add_terrain_command(CLI::App& app);
 
 }  // namespace isusim::cli

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   add_sweep_command(app);
   add_calibrate_command(app);
   add_gas_command(app);
+  add_terrain_command(app);
   one_value_per_option(app);
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) command->footer(kFooter);
   try {

@@ -10,6 +10,11 @@ The studies of the command line, from Python::
     r.tables["cycle"]["F_w_N"]                      # NumPy arrays keyed by the CSV columns
     r.to_pandas("cycle")                            # a DataFrame, where pandas is installed
 
+Courses and ride metrics (isusim.ride)::
+
+    t = isusim.terrain("iso8608:D", length="500 m")  # `isusim terrain`: table "terrain" (x_m, z_m)
+    isusim.absorbed_power(a_m_s2, dt_s)             # W; weighted_rms(a, dt, "Wk"), vdv(a, dt)
+
 Every quantity is SI; names carry the unit suffix of the CSV columns. Bad input
 raises InputError (a ValueError), a numerical failure NumericalError (a
 RuntimeError); both carry the library's message, with the Python call named
@@ -47,6 +52,16 @@ __all__ = [
     "calibrate",
     "table_to_pandas",
     "write_table_csv",
+    "terrain",
+    "Profile",
+    "absorbed_power",
+    "absorbed_power_output",
+    "weighted_acceleration",
+    "weighted_rms",
+    "vdv",
+    "peak_lowpassed",
+    "rms",
+    "weighting_response",
 ]
 
 __version__ = "0.1.0"
@@ -482,3 +497,18 @@ def sweep(
     int_columns = _SWEEP_INT_COLUMNS | {k for k, _ in items if dims.get(k) == "count"}
     cols = {k: _typed_sweep_column(k, v, int_columns) for k, v in _table(tables["sweep"]).items()}
     return Result(json.loads(summary_text), {"sweep": cols})
+
+
+# Courses and ride metrics (python/isusim/ride.py), re-exported at the top level.
+from .ride import (  # noqa: E402  (after Result, which ride.terrain() returns)
+    Profile,
+    absorbed_power,
+    absorbed_power_output,
+    peak_lowpassed,
+    rms,
+    terrain,
+    vdv,
+    weighted_acceleration,
+    weighted_rms,
+    weighting_response,
+)

@@ -13,6 +13,7 @@ namespace py = pybind11;
 namespace isusim::python {
 void bind_config(py::module_& m);
 void bind_studies(py::module_& m);
+void bind_vehicle(py::module_& m);
 }  // namespace isusim::python
 
 PYBIND11_MODULE(_isusim, m) {
@@ -27,4 +28,5 @@ PYBIND11_MODULE(_isusim, m) {
 
   isusim::python::bind_config(m);
   isusim::python::bind_studies(m);
+  isusim::python::bind_vehicle(m);
 }

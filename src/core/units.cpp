@@ -31,11 +31,13 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Explicit table: no prefix arithmetic, so every accepted spelling is visible.
 constexpr std::array kUnits{
+    UnitEntry{"km", Dimension::length, 3, 1.0, 1.0, 0.0},
     UnitEntry{"m", Dimension::length, 0, 1.0, 1.0, 0.0},
     UnitEntry{"cm", Dimension::length, -2, 1.0, 1.0, 0.0},
     UnitEntry{"mm", Dimension::length, -3, 1.0, 1.0, 0.0},
     UnitEntry{"um", Dimension::length, -6, 1.0, 1.0, 0.0},
     UnitEntry{"in", Dimension::length, -4, 254.0, 1.0, 0.0},
+    UnitEntry{"ft", Dimension::length, -4, 3048.0, 1.0, 0.0},
     UnitEntry{"rad", Dimension::angle, 0, 1.0, 1.0, 0.0},
     UnitEntry{"deg", Dimension::angle, 0, kPi, 180.0, 0.0},
     UnitEntry{"Pa", Dimension::pressure, 0, 1.0, 1.0, 0.0},

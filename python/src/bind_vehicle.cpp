@@ -1,0 +1,166 @@
+// Python bindings of what a vehicle drives over and how its ride is measured:
+// the courses (include/isusim/terrain/: terrain() returns the study of
+// `isusim terrain`, _Profile the ground heights under a contact length) and
+// the ride metrics (include/isusim/ride/ride_metrics.h) on NumPy arrays.
+// Messages name the Python arguments (`length`, `dt_s`), not options.
+#include <pybind11/complex.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "convert.h"
+#include "isusim/ride/ride_metrics.h"
+#include "isusim/studies/terrain.h"
+#include "isusim/terrain/course.h"
+#include "isusim/terrain/profile.h"
+
+namespace isusim::python {
+
+namespace {
+
+using isusim::units::Dimension;
+namespace ride = isusim::ride;
+namespace terrain = isusim::terrain;
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A 1-D array as a span (the array keeps the memory alive while it is used).
+std::span<const double> as_span(const Array& a, const char* name) {
+  if (a.ndim() != 1) throw InputError(fmt::format("{}: a 1-D array of samples, got {} dimensions", name, a.ndim()));
+  return {a.data(), static_cast<std::size_t>(a.shape(0))};
+}
+
+py::array_t<double> to_array(const std::vector<double>& v) {
+  py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+double step(const Quantity& dt) {
+  const double v = to_si(dt, Dimension::time, "dt_s");
+  if (!(v > 0.0)) throw InputError(fmt::format("dt_s = {} s: the sampling step must be > 0", isusim::units::format_number(v)));
+  return v;
+}
+
+std::uint64_t seed_of(const py::int_& seed) {
+  if (py::int_(0) > seed || seed > py::int_(std::numeric_limits<std::uint64_t>::max())) {
+    throw InputError(fmt::format("seed = {}: must be a whole number from 0 to {}", std::string(py::str(static_cast<py::handle>(seed))),
+                                 std::numeric_limits<std::uint64_t>::max()));
+  }
+  return seed.cast<std::uint64_t>();
+}
+
+}  // namespace
+
+void bind_vehicle(py::module_& m) {
+  m.def("terrain",
+        [](const std::string& course, std::optional<Quantity> length, const py::int_& seed, const Quantity& spacing,
+           const Quantity& run_up, const Quantity& detrend_length, const Quantity& max_gap) {
+          terrain::CourseOptions o;
+          o.names = {"length", "seed", "spacing", "run_up", "detrend_length", "max_gap"};
+          if (length) o.length_m = to_si(*length, Dimension::length, "length");
+          o.seed = seed_of(seed);
+          o.spacing_m = to_si(spacing, Dimension::length, "spacing");
+          o.run_up_m = to_si(run_up, Dimension::length, "run_up");
+          o.detrend_length_m = to_si(detrend_length, Dimension::length, "detrend_length");
+          o.max_gap_m = to_si(max_gap, Dimension::length, "max_gap");
+          const terrain::CourseSpec spec = terrain::parse_course(course, "terrain(course)");
+          StudyResult r;
+          {
+            py::gil_scoped_release release;
+            r = isusim::terrain_study(terrain::make_course(spec, o));
+          }
+          return result_to_python(r);
+        },
+        py::arg("course"), py::arg("length") = py::none(), py::arg("seed") = 1, py::arg("spacing") = 0.05,
+        py::arg("run_up") = 10.0, py::arg("detrend_length") = 3.048, py::arg("max_gap") = 0.5);
+
+  py::class_<terrain::Profile>(m, "_Profile")
+      .def(py::init([](const Array& x, const Array& z) {
+             const auto xs = as_span(x, "x_m");
+             const auto zs = as_span(z, "z_m");
+             return terrain::Profile(std::vector<double>(xs.begin(), xs.end()), std::vector<double>(zs.begin(), zs.end()));
+           }),
+           py::arg("x_m"), py::arg("z_m"))
+      .def("height",
+           [](const terrain::Profile& p, const Array& x) {
+             const auto xs = as_span(x, "x_m");
+             std::vector<double> out(xs.size());
+             for (std::size_t i = 0; i < xs.size(); ++i) out[i] = p.height(xs[i]);
+             return to_array(out);
+           },
+           py::arg("x_m"))
+      .def("contact",
+           [](const terrain::Profile& p, const Array& x, double contact_length_m) {
+             if (!(contact_length_m >= 0.0) || !std::isfinite(contact_length_m)) {
+               throw InputError(fmt::format("contact_length = {} m: must be a finite length >= 0",
+                                            isusim::units::format_number(contact_length_m)));
+             }
+             const auto xs = as_span(x, "x_m");
+             std::vector<double> h(xs.size()), s(xs.size());
+             for (std::size_t i = 0; i < xs.size(); ++i) {
+               const terrain::Profile::Contact c = p.contact(xs[i], contact_length_m);
+               h[i] = c.height_m;
+               s[i] = c.slope;
+             }
+             return py::make_tuple(to_array(h), to_array(s));
+           },
+           py::arg("x_m"), py::arg("contact_length_m"))
+      .def_property_readonly("x_begin_m", &terrain::Profile::x_begin_m)
+      .def_property_readonly("x_end_m", &terrain::Profile::x_end_m)
+      .def_property_readonly("knots", &terrain::Profile::knots)
+      .def_property_readonly("is_uniform", &terrain::Profile::is_uniform);
+
+  m.def("weighted_acceleration",
+        [](const Array& a, const Quantity& dt, const std::string& weighting) {
+          const ride::Weighting w = ride::parse_weighting(weighting, "weighting");
+          return to_array(ride::weighted_acceleration(as_span(a, "a_m_s2"), step(dt), w));
+        },
+        py::arg("a_m_s2"), py::arg("dt_s"), py::arg("weighting") = "Wk");
+  m.def("weighted_rms",
+        [](const Array& a, const Quantity& dt, const std::string& weighting) {
+          return ride::weighted_rms_m_s2(as_span(a, "a_m_s2"), step(dt), ride::parse_weighting(weighting, "weighting"));
+        },
+        py::arg("a_m_s2"), py::arg("dt_s"), py::arg("weighting") = "Wk");
+  m.def("vdv",
+        [](const Array& a, const Quantity& dt, const std::string& weighting) {
+          return ride::vdv_m_s175(as_span(a, "a_m_s2"), step(dt), ride::parse_weighting(weighting, "weighting"));
+        },
+        py::arg("a_m_s2"), py::arg("dt_s"), py::arg("weighting") = "Wk");
+  m.def("absorbed_power",
+        [](const Array& a, const Quantity& dt) { return ride::absorbed_power_W(as_span(a, "a_m_s2"), step(dt)); },
+        py::arg("a_m_s2"), py::arg("dt_s"));
+  m.def("absorbed_power_output",
+        [](const Array& a, const Quantity& dt) {
+          return to_array(ride::absorbed_power_output(as_span(a, "a_m_s2"), step(dt)));
+        },
+        py::arg("a_m_s2"), py::arg("dt_s"));
+  m.def("peak_lowpassed",
+        [](const Array& a, const Quantity& dt, const Quantity& cutoff, int order) {
+          const double fc = to_si(cutoff, Dimension::frequency, "cutoff");
+          return ride::peak_lowpassed_m_s2(as_span(a, "a_m_s2"), step(dt), fc, order);
+        },
+        py::arg("a_m_s2"), py::arg("dt_s"), py::arg("cutoff") = 30.0, py::arg("order") = 4);
+  m.def("rms", [](const Array& x) { return ride::rms(as_span(x, "x"), "x"); }, py::arg("x"));
+  m.def("weighting_response",
+        [](const Array& f, const std::string& weighting) {
+          const auto fs = as_span(f, "f_Hz");
+          py::array_t<std::complex<double>> out(static_cast<py::ssize_t>(fs.size()));
+          auto* o = out.mutable_data();
+          if (weighting == "absorbed_power") {
+            for (std::size_t i = 0; i < fs.size(); ++i) o[i] = ride::absorbed_power_response(fs[i]);
+          } else {
+            const ride::Weighting w = ride::parse_weighting(weighting, "weighting");
+            for (std::size_t i = 0; i < fs.size(); ++i) o[i] = ride::weighting_response(w, fs[i]);
+          }
+          return out;
+        },
+        py::arg("f_Hz"), py::arg("weighting") = "Wk");
+}
+
+}  // namespace isusim::python

@@ -1,0 +1,84 @@
+#include "isusim/terrain/spectrum.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <random>
+#include <stdexcept>
+
+#include "isusim/core/conventions.h"
+#include "isusim/core/fft.h"
+
+namespace isusim::terrain {
+namespace {
+
+constexpr double kClassAMean_m3 = 16e-6;
+
+int class_index(char iso_class) {
+  if (iso_class < 'A' || iso_class > 'H') throw std::invalid_argument("ISO 8608 class must be A to H");
+  return iso_class - 'A';
+}
+
+}  // namespace
+
+double displacement_psd_m3(const RoadSpectrum& s, double n) {
+  if (!(n >= s.band_min_cycles_per_m) || !(n <= s.band_max_cycles_per_m)) return 0.0;
+  return s.gd_n0_m3 * std::pow(n / kIsoReferenceFrequency_cycles_per_m, -s.waviness);
+}
+
+double band_variance_m2(const RoadSpectrum& s) {
+  // integral of Gd(n0) n0^w n^-w dn from n1 to n2.
+  const double n0 = kIsoReferenceFrequency_cycles_per_m;
+  const double n1 = s.band_min_cycles_per_m;
+  const double n2 = s.band_max_cycles_per_m;
+  const double w = s.waviness;
+  const double scale = s.gd_n0_m3 * std::pow(n0, w);
+  if (std::abs(w - 1.0) < 1e-12) return scale * std::log(n2 / n1);
+  return scale * (std::pow(n2, 1.0 - w) - std::pow(n1, 1.0 - w)) / (1.0 - w);
+}
+
+double iso8608_class_mean_m3(char iso_class) { return kClassAMean_m3 * std::pow(4.0, class_index(iso_class)); }
+
+ClassLimits iso8608_class_limits(char iso_class) {
+  const double mean = iso8608_class_mean_m3(iso_class);
+  return {iso_class == 'A' ? 0.0 : mean / 2.0, mean * 2.0};
+}
+
+std::optional<char> iso8608_class_of(double gd_n0_m3) {
+  for (char c = 'A'; c <= 'H'; ++c) {
+    if (gd_n0_m3 < iso8608_class_limits(c).upper_m3) return c;
+  }
+  return std::nullopt;
+}
+
+double generated_band_max_cycles_per_m(const RoadSpectrum& s, double spacing_m) {
+  return std::min(s.band_max_cycles_per_m, 0.5 / spacing_m);
+}
+
+std::vector<double> random_profile_heights(const RoadSpectrum& s, std::size_t samples, double spacing_m,
+                                           std::uint64_t seed) {
+  // The period: the course, and at least four periods of the lowest frequency
+  // of the band, so that the band starts with several components.
+  const auto band_periods = static_cast<std::size_t>(std::ceil(4.0 / (s.band_min_cycles_per_m * spacing_m)));
+  const std::size_t n = next_power_of_two(std::max(samples, band_periods));
+  const double period_m = static_cast<double>(n) * spacing_m;
+  const double dn = 1.0 / period_m;
+
+  std::mt19937_64 generator(seed);
+  std::vector<std::complex<double>> c(n, {0.0, 0.0});
+  for (std::size_t k = 1; k < n / 2; ++k) {  // below the Nyquist bin: every component is a cosine
+    const double nk = static_cast<double>(k) * dn;
+    const double g = displacement_psd_m3(s, nk);
+    if (g <= 0.0) continue;
+    const double u = static_cast<double>(generator() >> 11) * 0x1.0p-53;  // [0, 1), 53 bits
+    const double phase = 2.0 * kPi * u;
+    const double amplitude = std::sqrt(2.0 * g * dn);
+    c[k] = std::polar(amplitude, phase);
+  }
+  fft(c, /*inverse=*/true);  // z_j = Re sum_k c_k exp(2 pi i k j / n)
+  std::vector<double> z(samples);
+  for (std::size_t j = 0; j < samples; ++j) z[j] = c[j].real();
+  return z;
+}
+
+}  // namespace isusim::terrain

@@ -1,0 +1,119 @@
+// The ground under a wheel: heights, averages over a contact length and their
+// slopes against closed forms (linear ground, a triangle, a semicircle) and
+// identities (uniform and searched lookups agree, the slope is the derivative
+// of the average, an altitude offset passes through exactly).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "isusim/core/error.h"
+#include "isusim/terrain/course.h"
+#include "isusim/terrain/profile.h"
+
+using namespace isusim;
+using namespace isusim::terrain;
+
+TEST(Profile, InterpolatesLinearlyAndIsFlatBeyondTheEnds) {
+  const Profile p({0.0, 1.0, 3.0}, {0.0, 2.0, 1.0});
+  EXPECT_DOUBLE_EQ(p.height(0.5), 1.0);
+  EXPECT_DOUBLE_EQ(p.height(2.0), 1.5);
+  EXPECT_DOUBLE_EQ(p.height(-4.0), 0.0);
+  EXPECT_DOUBLE_EQ(p.height(10.0), 1.0);
+  EXPECT_DOUBLE_EQ(p.integral(3.0), 1.0 + 3.0);  // trapezoids 1 and 3
+  EXPECT_DOUBLE_EQ(p.integral(5.0), 4.0 + 2.0);  // flat at 1 beyond the end
+}
+
+TEST(Profile, AverageOfLinearGroundIsItsMidpointValue) {
+  // z = 0.3 + 0.02 x on irregular knots: the average over [x - L/2, x + L/2] is z(x).
+  std::vector<double> x, z;
+  for (double xi = 0.0; xi <= 20.0; xi += 0.37 + 0.1 * std::sin(xi)) {
+    x.push_back(xi);
+    z.push_back(0.3 + 0.02 * xi);
+  }
+  const Profile p(x, z);
+  for (double xi = 1.0; xi < 18.0; xi += 0.731) {
+    EXPECT_NEAR(p.mean_height(xi, 0.25), 0.3 + 0.02 * xi, 1e-14);
+    EXPECT_NEAR(p.contact(xi, 0.6).slope, 0.02, 1e-13);
+  }
+}
+
+TEST(Profile, AverageOverATriangleIsItsArea) {
+  const Profile p({0.0, 1.0, 2.0}, {0.0, 1.0, 0.0});
+  // [0.5, 1.5]: two trapezoids of 0.375 each.
+  EXPECT_DOUBLE_EQ(p.mean_height(1.0, 1.0), 0.75);
+  // [-1, 3]: the whole triangle (area 1) and flat zero ground around it.
+  EXPECT_DOUBLE_EQ(p.mean_height(1.0, 4.0), 0.25);
+  // [1.5, 2.5]: 0.125 on the triangle, nothing after it.
+  EXPECT_DOUBLE_EQ(p.mean_height(2.0, 1.0), 0.125);
+}
+
+TEST(Profile, SlopeIsTheDerivativeOfTheAverage) {
+  const Course c = make_course("iso8608:E", [] {
+    CourseOptions o;
+    o.length_m = 50.0;
+    return o;
+  }());
+  const double L = 0.27, h = 1e-6;
+  for (double x = 3.0; x < 45.0; x += 1.713) {
+    const double fd = (c.profile.mean_height(x + h, L) - c.profile.mean_height(x - h, L)) / (2.0 * h);
+    EXPECT_NEAR(c.profile.contact(x, L).slope, fd, 1e-6 * std::max(1.0, std::abs(fd))) << "x " << x;
+  }
+}
+
+TEST(Profile, UniformLookupAgreesWithTheSearch) {
+  std::vector<double> z;
+  for (int j = 0; j < 2001; ++j) z.push_back(0.01 * std::sin(0.37 * j) + 1e-3 * j);
+  const Profile uniform = Profile::uniform(-3.0, 0.05, z);
+  const Profile searched(uniform.x_m(), uniform.z_m());
+  ASSERT_TRUE(uniform.is_uniform());
+  ASSERT_FALSE(searched.is_uniform());
+  for (double x = -5.0; x < 100.0; x += 0.0137) {
+    EXPECT_NEAR(uniform.mean_height(x, 0.3), searched.mean_height(x, 0.3), 1e-12);
+    EXPECT_NEAR(uniform.height(x), searched.height(x), 1e-12);
+  }
+}
+
+TEST(Profile, AnAltitudeOffsetPassesThroughExactly) {
+  std::vector<double> z, zh;
+  for (int j = 0; j < 200001; ++j) {
+    z.push_back(0.02 * std::sin(0.013 * j));
+    zh.push_back(z.back() + 1500.0);  // the same profile at 1500 m altitude
+  }
+  const Profile p = Profile::uniform(0.0, 0.05, z), q = Profile::uniform(0.0, 0.05, zh);
+  for (double x : {3.0, 5000.0, 9999.9}) EXPECT_NEAR(q.mean_height(x, 0.25) - p.mean_height(x, 0.25), 1500.0, 1e-9);
+}
+
+TEST(Profile, HalfroundHoldsTheAreaOfASemicircle) {
+  CourseOptions o;
+  o.length_m = 30.0;
+  const double r = 8 * 0.0254;
+  const Course c = make_course("halfround:8in", o);
+  EXPECT_DOUBLE_EQ(c.obstacle_begin_m, 10.0);
+  EXPECT_DOUBLE_EQ(c.obstacle_end_m, 10.0 + 2 * r);
+  // A window over the whole obstacle: pi r^2 / 2 over its length; the
+  // 256-chord polygon falls short by 1 - sin(t)/t of the segment angles, 2.5e-5.
+  const double L = 2.0;
+  const double exact = M_PI * r * r / 2.0 / L;
+  EXPECT_NEAR(c.profile.mean_height(10.0 + r, L), exact, 3e-5 * exact);
+  EXPECT_GT(exact - c.profile.mean_height(10.0 + r, L), 2e-5 * exact);  // inscribed: a little less
+  EXPECT_DOUBLE_EQ(c.profile.height(10.0 + r), r);  // the top is a knot
+  EXPECT_DOUBLE_EQ(c.profile.height(9.99), 0.0);
+  EXPECT_DOUBLE_EQ(c.profile.height(10.0 + 2 * r + 0.01), 0.0);
+}
+
+TEST(Profile, RefusesKnotsThatAreNotAProfile) {
+  auto message = [](auto f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([] { Profile({0.0}, {0.0}); }).find("at least two"), std::string::npos);
+  EXPECT_NE(message([] { Profile({0.0, 1.0, 1.0}, {0.0, 0.0, 0.0}); }).find("knot 2"), std::string::npos);
+  EXPECT_NE(message([] { Profile({0.0, 1.0}, {0.0, NAN}); }).find("not finite"), std::string::npos);
+  EXPECT_NE(message([] { Profile::uniform(0.0, 0.0, {0.0, 1.0}); }).find("spacing"), std::string::npos);
+}
