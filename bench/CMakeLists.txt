@@ -9,3 +9,4 @@ endfunction()
 
 isusim_add_bench(bench_gas)
 isusim_add_bench(bench_model)
+isusim_add_bench(bench_terrain)

@@ -61,7 +61,11 @@ if(ISUSIM_BUILD_TESTS)
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_files.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_command_line.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_plot.py)
-  set_tests_properties(python_bindings python_paper_smoke python_cli_files PROPERTIES
+  # Courses and ride metrics against SciPy (Welch PSD, analogue filter gains) and the command line's bad input.
+  add_test(NAME python_terrain_ride
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_terrain_ride.py)
+  set_tests_properties(python_bindings python_paper_smoke python_cli_files python_terrain_ride PROPERTIES
                        ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python" TIMEOUT 300)
   # The examples of README.md and python/README.md, run as written (tests/docs/test_readme.py).
   add_test(NAME docs_examples

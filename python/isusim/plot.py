@@ -13,7 +13,9 @@ draws one PNG per kind of table:
   value of the other keys -> ``sweep_energy.png``;
 - ``spring.csv``: the stack force, loading and unloading -> ``spring_characteristic.png``;
 - ``bench.csv`` (``isusim damper --bench``): bench points and model -> ``bench_pQ.png``;
-- ``calibration.csv``: measured and fitted p-Q with residuals -> ``calibration_fit.png``.
+- ``calibration.csv``: measured and fitted p-Q with residuals -> ``calibration_fit.png``;
+- ``terrain.csv`` (``isusim terrain``): the profile and, for a random course or
+  a file, its PSD with the ISO 8608 line of the summary -> ``terrain_profile.png``.
 
 Each PNG is written to a temporary name and renamed when complete, and is
 added to the manifest's list of files, so that a later run in the folder
@@ -289,6 +291,62 @@ def plot_calibration_run(plt, out_dir: str, run: dict) -> str:
     return _atomic_write(out_dir, "calibration_fit.png", lambda path: plot_calibration(points, path))
 
 
+def _welch(z: list, dx: float, segment: int):
+    """One-sided PSD by Welch's method (Hann, half overlap), as terrain.json's fit uses."""
+    import numpy as np
+
+    z = np.asarray(z, dtype=float)
+    w = np.hanning(segment + 1)[:-1]
+    parts = [z[i:i + segment] for i in range(0, len(z) - segment + 1, segment // 2)]
+    spectra = [np.abs(np.fft.rfft((p - p.mean()) * w)) ** 2 for p in parts]
+    G = 2.0 * dx * np.mean(spectra, axis=0) / np.sum(w * w)
+    n = np.arange(len(G)) / (segment * dx)
+    return n[1:-1], G[1:-1]
+
+
+def plot_terrain(plt, out_dir: str, run: dict) -> str:
+    path = os.path.join(out_dir, "terrain.csv")
+    t = read_table(path)
+    x, z = _column(t, "x_m", path), _scaled(t, "z_m", path)
+    summary = _summary(out_dir, "terrain")
+    fit = summary.get("psd_fit")
+    fig, axes = plt.subplots(2 if fit else 1, 1, figsize=(8, 7 if fit else 4), squeeze=False)
+    ax = axes[0][0]
+    ax.plot(x, z, "-", color="tab:brown", lw=0.8)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel(_label("z_m", "elevation z"))
+    ax.grid(True, alpha=0.3)
+    title = f"Course {summary.get('course', '')}"
+    if summary.get("detrended_rms_m") is not None:
+        title += f": detrended RMS {summary['detrended_rms_m'] * 1e3:.3g} mm"
+    if summary.get("iso8608_class"):
+        title += f", ISO 8608 class {summary['iso8608_class']}"
+    if fit:
+        dx = summary["spacing_m"]
+        segment = int(round(fit["segment_m"] / dx))
+        zs = [v / 1e3 for v in z]  # back to m, resampled as the summary's fit when the knots are not uniform
+        if len(set(round(b - a, 9) for a, b in zip(x[:100], x[1:101]))) > 1:
+            import numpy as np
+            grid = np.arange(x[0], x[-1] + 1e-9, dx)
+            zs = list(np.interp(grid, x, zs))
+        n, G = _welch(zs, dx, segment)
+        ax2 = axes[1][0]
+        ax2.loglog(n, G, "-", color="tab:blue", lw=0.8, label="Welch estimate")
+        if summary.get("gd_n0_m3"):
+            gd, n0 = summary["gd_n0_m3"], summary.get("n0_cycles_per_m", 0.1)
+            lo = summary.get("band_min_cycles_per_m", n[0])
+            hi = summary.get("band_max_cycles_per_m", n[-1])
+            ax2.loglog([lo, hi], [gd * (lo / n0) ** -2, gd * (hi / n0) ** -2], "--", color="k", lw=1.2,
+                       label=f"Gd(n0) = {gd * 1e6:.4g}e-6 m^3, w = 2")
+            ax2.set_ylim(bottom=gd * (hi / n0) ** -2 * 1e-2)
+            ax2.set_xlim(n[0], min(n[-1], 2 * hi))
+        ax2.set_xlabel("spatial frequency n [cycles/m]")
+        ax2.set_ylabel("displacement PSD Gd [m^3]")
+        ax2.grid(True, which="both", alpha=0.3)
+        ax2.legend(fontsize=9)
+    return _finish(plt, fig, ax, out_dir, "terrain_profile.png", title, run)
+
+
 # File of a run -> its figure, in this order.
 FIGURES: tuple[tuple[str, Callable], ...] = (
     ("cycle.csv", plot_cycle),
@@ -298,6 +356,7 @@ FIGURES: tuple[tuple[str, Callable], ...] = (
     ("spring.csv", plot_spring),
     ("bench.csv", plot_bench),
     ("calibration.csv", plot_calibration_run),
+    ("terrain.csv", plot_terrain),
 )
 
 

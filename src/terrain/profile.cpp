@@ -47,8 +47,10 @@ void Profile::build_integral() {
   // Trapezoids of (z - z_ref): exact for the piecewise-linear profile.
   z_ref_ = z_.front();
   c_.assign(x_.size(), 0.0);
+  slope_.assign(x_.size() - 1, 0.0);
   for (std::size_t i = 1; i < x_.size(); ++i) {
     c_[i] = c_[i - 1] + 0.5 * (x_[i] - x_[i - 1]) * ((z_[i - 1] - z_ref_) + (z_[i] - z_ref_));
+    slope_[i - 1] = (z_[i] - z_[i - 1]) / (x_[i] - x_[i - 1]);
   }
 }
 
@@ -66,44 +68,38 @@ std::size_t Profile::segment(double x_m) const {
   return std::min(i == 0 ? 0 : i - 1, last);
 }
 
-double Profile::height(double x_m) const {
-  if (x_m <= x_.front()) return z_.front();
-  if (x_m >= x_.back()) return z_.back();
-  const std::size_t i = segment(x_m);
-  const double u = (x_m - x_[i]) / (x_[i + 1] - x_[i]);
-  return z_[i] + u * (z_[i + 1] - z_[i]);
-}
-
-double Profile::relative_integral(double x_m) const {
-  // Before the first knot the ground is flat at z_ref (nothing to add); after
-  // the last, flat at the last height.
-  if (x_m <= x_.front()) return 0.0;
-  if (x_m >= x_.back()) return c_.back() + (x_m - x_.back()) * (z_.back() - z_ref_);
+Profile::Point Profile::at(double x_m) const {
+  // Before the first knot the ground is flat at z_ref (nothing to integrate);
+  // after the last, flat at the last height.
+  if (!(x_m > x_.front())) return {z_.front(), 0.0};
+  if (x_m >= x_.back()) return {z_.back(), c_.back() + (x_m - x_.back()) * (z_.back() - z_ref_)};
   const std::size_t i = segment(x_m);
   const double h = x_m - x_[i];
-  const double slope = (z_[i + 1] - z_[i]) / (x_[i + 1] - x_[i]);
-  return c_[i] + h * ((z_[i] - z_ref_) + 0.5 * slope * h);  // the trapezoid from the knot to x
+  const double dz = slope_[i] * h;
+  // The height, and the integral to the knot plus the trapezoid from it to x.
+  return {z_[i] + dz, c_[i] + h * ((z_[i] - z_ref_) + 0.5 * dz)};
 }
 
-double Profile::integral(double x_m) const { return relative_integral(x_m) + (x_m - x_.front()) * z_ref_; }
+double Profile::height(double x_m) const { return at(x_m).z; }
+
+double Profile::integral(double x_m) const { return at(x_m).c + (x_m - x_.front()) * z_ref_; }
 
 double Profile::mean_height(double x_m, double contact_length_m) const {
   if (!(contact_length_m > 0.0)) return height(x_m);
   const double half = 0.5 * contact_length_m;
-  return z_ref_ + (relative_integral(x_m + half) - relative_integral(x_m - half)) / contact_length_m;
+  return z_ref_ + (at(x_m + half).c - at(x_m - half).c) / contact_length_m;
 }
 
 Profile::Contact Profile::contact(double x_m, double contact_length_m) const {
   if (!(contact_length_m > 0.0)) {
-    double slope = 0.0;
-    if (x_m > x_.front() && x_m < x_.back()) {
-      const std::size_t i = segment(x_m);
-      slope = (z_[i + 1] - z_[i]) / (x_[i + 1] - x_[i]);
-    }
-    return {height(x_m), slope};
+    const bool inside = x_m > x_.front() && x_m < x_.back();
+    return {height(x_m), inside ? slope_[segment(x_m)] : 0.0};
   }
+  // Two lookups: the ends of the pad.
   const double half = 0.5 * contact_length_m;
-  return {mean_height(x_m, contact_length_m), (height(x_m + half) - height(x_m - half)) / contact_length_m};
+  const Point lo = at(x_m - half);
+  const Point hi = at(x_m + half);
+  return {z_ref_ + (hi.c - lo.c) / contact_length_m, (hi.z - lo.z) / contact_length_m};
 }
 
 }  // namespace isusim::terrain

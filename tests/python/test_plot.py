@@ -43,6 +43,8 @@ def files_of(folder):
      "sweep_energy.png"),
     (["spring"], "spring_characteristic.png"),
     (["damper", "--bench", "--points", "10"], "bench_pQ.png"),
+    (["terrain", "iso8608:E", "--length", "300m"], "terrain_profile.png"),
+    (["terrain", "halfround:8in", "--length", "20m"], "terrain_profile.png"),
 ])
 def test_plot_option_draws_the_figure_of_the_run(command, png, tmp_path):
     p = isusim(*command, "-o", str(tmp_path), "--plot", "--json")

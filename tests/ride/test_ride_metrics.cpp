@@ -9,6 +9,7 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -135,8 +136,8 @@ TEST(Weighting, AnalogueMatchesIso2631Table3ToItsLastPrintedDigit) {
 }
 
 TEST(Weighting, FilteredSinesHaveTheAnalogueGainFrom0p5To30Hz) {
-  // Within 0.5 % at every rate tried, from 200 Hz (the sampling the rides use
-  // at least) up; measured about 1e-6 (docs/model.md §12).
+  // Within 0.5 % at every rate tried, from 200 Hz up; measured 1e-6 or less
+  // (printed; docs/model.md §12).
   const double freqs[] = {0.5, 0.63, 0.8, 1.0, 1.6, 2.5, 4.0, 5.0, 6.3, 8.0, 12.5, 16.0, 20.0, 25.0, 30.0};
   for (const double fs : {200.0, 500.0, 1000.0}) {
     double worst_k = 0.0, worst_d = 0.0, worst_p = 0.0;
@@ -155,6 +156,8 @@ TEST(Weighting, FilteredSinesHaveTheAnalogueGainFrom0p5To30Hz) {
     EXPECT_LT(worst_d, 5e-3) << fs << " Hz";
     EXPECT_LT(worst_p, 5e-3) << fs << " Hz";
     EXPECT_LT(std::max({worst_k, worst_d, worst_p}), 1e-4) << fs << " Hz";  // what it is
+    std::cout << "sampled at " << fs << " Hz, largest gain error 0.5-30 Hz: Wk " << worst_k << ", Wd " << worst_d
+              << ", absorbed power filter " << worst_p << "\n";
   }
 }
 

@@ -19,8 +19,9 @@
 // H(j 2 pi f_k) at every DFT frequency f_k below the Nyquist frequency (the
 // complex conjugate above it), and transformed back. The gain and phase are
 // then exactly the analogue ones at every frequency the sampling resolves,
-// whatever the step: a bilinear (Tustin) IIR at 1 kHz is 0.58 % off in
-// absorbed power at 30 Hz, and 2.3 % at 500 Hz (docs/model.md §12). The
+// whatever the step: a bilinear (Tustin) IIR would be up to 0.58 % off in
+// absorbed power from 0.5 to 30 Hz at 1 kHz, and 2.3 % at 500 Hz
+// (docs/model.md §12). The
 // filter starts at rest at the first sample, as an instrument switched on.
 #pragma once
 
@@ -78,10 +79,10 @@ std::vector<double> filter_analogue(std::span<const double> x, double dt_s,
 /// The frequency-weighted acceleration a_w(t), m/s^2.
 std::vector<double> weighted_acceleration(std::span<const double> a_m_s2, double dt_s, Weighting w);
 
-/// sqrt(mean a_w^2), m/s^2 (ISO 2631-1 Eq. 1, over the whole record).
+/// sqrt(mean a_w^2) over the whole record, m/s^2 (ISO 2631-1's weighted RMS).
 double weighted_rms_m_s2(std::span<const double> a_m_s2, double dt_s, Weighting w = Weighting::Wk);
 
-/// (sum a_w^4 dt)^(1/4), m/s^1.75 (ISO 2631-1 Eq. 5).
+/// (sum a_w^4 dt)^(1/4) over the whole record, m/s^1.75 (ISO 2631-1's vibration dose value).
 double vdv_m_s175(std::span<const double> a_m_s2, double dt_s, Weighting w = Weighting::Wk);
 
 /// The absorbed-power filter's output y(t) (sqrt(W)); the input in m/s^2 is converted to ft/s^2.

@@ -64,12 +64,17 @@ class Profile {
   // and last segments).
   std::size_t segment(double x_m) const;
   void build_integral();
-  // The integral of (z - z_ref) from the first knot to x.
-  double relative_integral(double x_m) const;
+  // The height at x and the integral of (z - z_ref) from the first knot to x.
+  struct Point {
+    double z;
+    double c;
+  };
+  Point at(double x_m) const;
 
   std::vector<double> x_;
   std::vector<double> z_;
-  std::vector<double> c_;  // integral of (z - z_ref) from x_0 to each knot
+  std::vector<double> c_;      // integral of (z - z_ref) from x_0 to each knot
+  std::vector<double> slope_;  // dz/dx of each segment
   double z_ref_ = 0.0;     // the first height: keeps c_ small for profiles at a large altitude
   bool uniform_ = false;
   double inverse_spacing_ = 0.0;
