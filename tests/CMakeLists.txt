@@ -31,6 +31,11 @@ isusim_add_test(terrain/test_profile)
 isusim_add_test(terrain/test_profile_csv)
 isusim_add_test(terrain/test_course)
 isusim_add_test(ride/test_ride_metrics)
+isusim_add_test(design/test_study)
+isusim_add_test(design/test_sampling)
+isusim_add_test(design/test_optimize)
+isusim_add_test(design/test_tolerance)
+isusim_add_test(design/test_fit)
 
 # Bad input through the command line and the configuration reference.
 isusim_add_test(cli/test_bad_input)
@@ -54,3 +59,9 @@ if(ISUSIM_INSTALLABLE)
                    ${ISUSIM_INSTALL_TEST_PYTHON})
   set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 300)
 endif()
+
+# The time-domain unit (docs/model.md §11).
+isusim_add_test(motion/test_motion_file)
+isusim_add_test(transient/test_integrator)
+isusim_add_test(transient/test_hydraulic_model)
+isusim_add_test(transient/test_transient)

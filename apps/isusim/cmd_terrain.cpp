@@ -1,4 +1,4 @@
-// isusim terrain: a course's profile (docs/model.md §11) written as
+// isusim terrain: a course's profile (docs/model.md §12) written as
 // OUT/terrain.csv (x_m, z_m) with its roughness in OUT/terrain.json
 // (terrain_study, studies/terrain.h).
 #include <memory>

@@ -16,6 +16,10 @@ draws one PNG per kind of table:
 - ``calibration.csv``: measured and fitted p-Q with residuals -> ``calibration_fit.png``;
 - ``terrain.csv`` (``isusim terrain``): the profile and, for a random course or
   a file, its PSD with the ISO 8608 line of the summary -> ``terrain_profile.png``.
+- ``history.csv``, ``pareto.csv`` (``isusim optimize``): ``convergence.png``, ``pareto.png``;
+  ``histograms.csv``, ``sensitivity.csv`` (``isusim tolerance``): ``histograms.png``,
+  ``sensitivity.png``; ``residuals.csv`` (``isusim fit``): ``residuals.png``
+  (isusim/design_plot.py).
 
 Each PNG is written to a temporary name and renamed when complete, and is
 added to the manifest's list of files, so that a later run in the folder
@@ -345,6 +349,16 @@ def plot_terrain(plt, out_dir: str, run: dict) -> str:
         ax2.grid(True, which="both", alpha=0.3)
         ax2.legend(fontsize=9)
     return _finish(plt, fig, ax, out_dir, "terrain_profile.png", title, run)
+def _design_figure(csv_name: str, png: str, function: str) -> Callable:
+    """A figure of the design commands (isusim/design_plot.py) as a figure of a run."""
+
+    def draw(plt, out_dir: str, run: dict) -> str:
+        from . import design_plot
+
+        table = design_plot.read_table(os.path.join(out_dir, csv_name))
+        return _atomic_write(out_dir, png, lambda path: getattr(design_plot, function)(table, path))
+
+    return draw
 
 
 # File of a run -> its figure, in this order.
@@ -357,6 +371,12 @@ FIGURES: tuple[tuple[str, Callable], ...] = (
     ("bench.csv", plot_bench),
     ("calibration.csv", plot_calibration_run),
     ("terrain.csv", plot_terrain),
+    # isusim optimize, tolerance, fit (docs/design.md)
+    ("history.csv", _design_figure("history.csv", "convergence.png", "plot_convergence")),
+    ("pareto.csv", _design_figure("pareto.csv", "pareto.png", "plot_pareto")),
+    ("histograms.csv", _design_figure("histograms.csv", "histograms.png", "plot_histograms")),
+    ("sensitivity.csv", _design_figure("sensitivity.csv", "sensitivity.png", "plot_sensitivity")),
+    ("residuals.csv", _design_figure("residuals.csv", "residuals.png", "plot_residuals")),
 )
 
 

@@ -1,4 +1,4 @@
-"""Courses and ride metrics (docs/model.md §11 and §12), from Python.
+"""Courses and ride metrics (docs/model.md §12 and §13), from Python.
 
 Courses, as ``isusim terrain`` makes them::
 

@@ -11,7 +11,7 @@
 - Bad input through the command line: exit 2, the message names the course,
   the option or the row, and no terrain.csv is written.
 
-The measured numbers are printed (pytest -s) for docs/model.md §11-12.
+The measured numbers are printed (pytest -s) for docs/model.md §12-12.
 """
 
 import json

@@ -137,7 +137,7 @@ TEST(Weighting, AnalogueMatchesIso2631Table3ToItsLastPrintedDigit) {
 
 TEST(Weighting, FilteredSinesHaveTheAnalogueGainFrom0p5To30Hz) {
   // Within 0.5 % at every rate tried, from 200 Hz up; measured 1e-6 or less
-  // (printed; docs/model.md §12).
+  // (printed; docs/model.md §13).
   const double freqs[] = {0.5, 0.63, 0.8, 1.0, 1.6, 2.5, 4.0, 5.0, 6.3, 8.0, 12.5, 16.0, 20.0, 25.0, 30.0};
   for (const double fs : {200.0, 500.0, 1000.0}) {
     double worst_k = 0.0, worst_d = 0.0, worst_p = 0.0;
@@ -174,7 +174,7 @@ TEST(AbsorbedPower, OfASineIsTheFiltersGainSquaredTimesTheMeanSquare) {
 
 TEST(AbsorbedPower, TheArmysSixWattsAsRmsAcceleration) {
   // The RMS vertical acceleration of a sine that absorbs 6 W, from the filter
-  // (docs/model.md §12): 0.167 g at its most sensitive, 4.46 Hz (K = 0.208
+  // (docs/model.md §13): 0.167 g at its most sensitive, 4.46 Hz (K = 0.208
   // W per (ft/s^2)^2); 0.27 g at 8 Hz, 0.34 g at 10 Hz.
   const double g = 9.80665;
   auto rms_for_6W_g = [&](double f) { return std::sqrt(6.0) / pradko_lee_gain(f) * kFoot_m / g; };

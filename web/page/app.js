@@ -66,6 +66,7 @@
 
   function rangeText(s) {
     if (s.dimension === 'choice') return 'one of ' + s.choices.join(', ');
+    if (s.dimension === 'text') return 'a file path';
     const bound = (x, inf) => (x === null ? inf : shown(x / s.display_factor));
     const lo = (s.min_inclusive ? '[' : '(') + bound(s.min, '−∞');
     const hi = bound(s.max, '∞') + (s.max_inclusive ? ']' : ')');
@@ -76,7 +77,7 @@
   // The text a field shows for a value given with a unit ("4 mm" -> "4").
   const fieldTexts = new Map();
   function fieldText(s, value) {
-    if (s.dimension === 'choice') return value;
+    if (s.dimension === 'choice' || s.dimension === 'text') return value;
     const memo = s.key + '=' + value;
     if (!fieldTexts.has(memo)) {
       const r = mod.parseValue(s.key, value);
@@ -88,7 +89,9 @@
   // The value a field's text stands for: a bare number is in the display unit.
   function valueOf(s, text) {
     const t = text.trim();
-    if (s.dimension !== 'choice' && s.display_unit && BARE_NUMBER.test(t)) return `${t} ${s.display_unit}`;
+    if (s.dimension !== 'choice' && s.dimension !== 'text' && s.display_unit && BARE_NUMBER.test(t)) {
+      return `${t} ${s.display_unit}`;
+    }
     return t;
   }
 

@@ -1,4 +1,4 @@
-// Ride metrics of a seated occupant (docs/model.md §12): what the ride studies
+// Ride metrics of a seated occupant (docs/model.md §13): what the ride studies
 // report from the vertical acceleration at the driver's seat, each a pure
 // function of a time series sampled every dt_s.
 //
@@ -21,7 +21,7 @@
 // then exactly the analogue ones at every frequency the sampling resolves,
 // whatever the step: a bilinear (Tustin) IIR would be up to 0.58 % off in
 // absorbed power from 0.5 to 30 Hz at 1 kHz, and 2.3 % at 500 Hz
-// (docs/model.md §12). The
+// (docs/model.md §13). The
 // filter starts at rest at the first sample, as an instrument switched on.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Courses (docs/model.md §11): what `isusim terrain COURSE` and the ride
+// Courses (docs/model.md §12): what `isusim terrain COURSE` and the ride
 // studies drive over, named by a short specification and validated once, here,
 // at the edge:
 //
@@ -62,7 +62,7 @@ struct CourseOptions {
   } names;
 };
 
-/// Allowed ranges (SI), with the reasons in docs/model.md §11.
+/// Allowed ranges (SI), with the reasons in docs/model.md §12.
 inline constexpr double kMaxCourseLength_m = 200e3;
 inline constexpr double kMinSpacing_m = 1e-3;
 inline constexpr double kMaxSpacing_m = 0.3;

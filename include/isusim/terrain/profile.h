@@ -1,4 +1,4 @@
-// The ground under the vehicle (docs/model.md §11): a longitudinal elevation
+// The ground under the vehicle (docs/model.md §12): a longitudinal elevation
 // profile z(x), piecewise linear through its knots, flat beyond its ends (the
 // height of the first knot before it, of the last after it).
 //

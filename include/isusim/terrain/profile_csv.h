@@ -1,4 +1,4 @@
-// Measured or exported profiles as CSV (docs/model.md §11, README "isusim
+// Measured or exported profiles as CSV (docs/model.md §12, README "isusim
 // terrain"): the format `isusim terrain` writes and reads back.
 //
 //   - a header naming the columns x_m and z_m (any order; other columns are

@@ -1,4 +1,4 @@
-// How rough a profile is (docs/model.md §11): its RMS elevation, its RMS after
+// How rough a profile is (docs/model.md §12): its RMS elevation, its RMS after
 // the long-wavelength trend is removed (the measure of the U.S. Army's RMS
 // courses), and its displacement PSD estimated by Welch's method and fitted
 // by the ISO 8608 form.

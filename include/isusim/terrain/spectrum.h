@@ -1,5 +1,5 @@
 // Random road profiles of a displacement power spectral density (docs/model.md
-// §11): the ISO 8608 spectrum Gd(n) = Gd(n0) (n / n0)^-w, n0 = 0.1 cycles/m,
+// §12): the ISO 8608 spectrum Gd(n) = Gd(n0) (n / n0)^-w, n0 = 0.1 cycles/m,
 // w = 2, over a spatial band, and a seeded, reproducible realisation as a sum
 // of cosines with deterministic amplitudes and random phases,
 //
