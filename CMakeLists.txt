@@ -87,6 +87,9 @@ add_library(isusim_objects OBJECT
   src/terrain/roughness.cpp
   src/terrain/course.cpp
   src/ride/ride_metrics.cpp
+  src/vehicle/vehicle.cpp
+  src/vehicle/simulate.cpp
+  src/studies/vehicle_study.cpp
   src/studies/transient_study.cpp
   src/studies/least_squares.cpp
   src/studies/registry.cpp
@@ -137,6 +140,7 @@ add_executable(isusim
   apps/isusim/cmd_calibrate.cpp
   apps/isusim/cmd_gas.cpp
   apps/isusim/cmd_terrain.cpp
+  apps/isusim/cmd_ride.cpp
   apps/isusim/course_options.cpp
   apps/isusim/cmd_transient.cpp
   apps/isusim/cmd_optimize.cpp

@@ -12,8 +12,7 @@ set(ISUSIM_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/isusim)
 
 # NO_EXTRAS: no LTO (its serial-compilation notice would be the only warning of the build).
 pybind11_add_module(_isusim MODULE NO_EXTRAS src/module.cpp src/bind_config.cpp src/bind_studies.cpp
-                    src/bind_vehicle.cpp)
-                     src/bind_transient.cpp src/bind_design.cpp)
+                    src/bind_transient.cpp src/bind_design.cpp src/bind_vehicle.cpp)
 target_link_libraries(_isusim PRIVATE isusim::core isusim_warnings)
 set_target_properties(_isusim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ISUSIM_PY_PACKAGE_DIR})
 

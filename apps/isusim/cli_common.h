@@ -154,5 +154,9 @@ void add_response_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_tolerance_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
+void add_ride_command(CLI::App& app);
+void add_ride_limit_command(CLI::App& app);
+void add_obstacle_command(CLI::App& app);
+void add_fire_command(CLI::App& app);
 
 }  // namespace isusim::cli

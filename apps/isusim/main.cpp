@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
   add_optimize_command(app);
   add_tolerance_command(app);
   add_fit_command(app);
+  add_ride_command(app);
+  add_ride_limit_command(app);
+  add_obstacle_command(app);
+  add_fire_command(app);
   one_value_per_option(app);
   for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) command->footer(kFooter);
   try {

@@ -151,6 +151,57 @@ constexpr std::array kKeys{
           "as the relative tolerance"},
   KeySpec{"simulation.output_rate", Dimension::frequency, "1000 Hz", 10, 1e5, true, true, "", "", "", Source::numerical, "samples per second of a time-domain run of a chirp or a file (a sine or the paper's motion writes simulation.samples_per_cycle per period)",
           "10 to 100000 samples per second; a bare 1 meant in kHz falls outside", "motion.kind=chirp|file"},
+  // vehicle: the tracked vehicle on its units (docs/model.md §14)
+  KeySpec{"vehicle.sprung_mass", Dimension::mass, "", 100, 2e5, true, true, "", "", "the units' count times the unit's static load at SP over g (the units carry the hull at SP)", Source::assumed, "hull mass M (everything the units carry)",
+          "a light trailer (100 kg) to the heaviest tanks (200 t); a value in t given as a bare number (kg) falls outside"},
+  KeySpec{"vehicle.pitch_inertia", Dimension::inertia, "", 10, 1e7, true, true, "", "", "98183 kg m^2 x sprung_mass / 25 t (the Marder's hull scaled by the mass)", Source::assumed, "pitch moment of inertia I of the hull about its centre of gravity",
+          "10 kg m^2 (a small trailer) to 1e7 kg m^2 (a 200 t vehicle 10 m long)"},
+  KeySpec{"vehicle.stations", Dimension::length_list, "1.95 m, 1.17 m, 0.39 m, -0.39 m, -1.17 m, -1.95 m", -20, 20, true, true, "", "", "", Source::assumed, "longitudinal positions of the road-wheel pivots from the CG, positive forward (a TOML array of lengths, or a comma-separated string); the Marder's station pitch of 0.78 m",
+          "each within 20 m of the CG, at least one station, no two equal"},
+  KeySpec{"vehicle.sides", Dimension::count, "2", 1, 4, true, true, "", "", "", Source::assumed, "identical units per station that see the same profile (2: left and right)",
+          "a whole number: 1 (a half vehicle) to 4"},
+  KeySpec{"vehicle.unsprung_mass", Dimension::mass, "250 kg", 1, 5000, true, true, "", "", "", Source::assumed, "mass moving with each wheel: the double road wheel, the arm with its unit and a share of the track (docs/model.md §14)",
+          "1 kg to 5 t; a value in t given as a bare number (kg) falls outside"},
+  KeySpec{"vehicle.pad_stiffness", Dimension::stiffness, "2 MN/m", 1e4, 1e9, true, true, "", "", "", Source::assumed, "vertical stiffness of the road wheel's rubber tyre and the track pad to the ground, per wheel",
+          "10 kN/m (a soft tyre) to 1 GN/m (steel on steel)"},
+  KeySpec{"vehicle.pad_damping", Dimension::damping, "4.5 kN s/m", 0, 1e7, true, true, "", "", "", Source::assumed, "viscous damping of the tyre and pad, per wheel (10 % of critical with the unsprung mass)",
+          "0 to 10 MN s/m"},
+  KeySpec{"vehicle.contact_length", Dimension::length, "0.25 m", 0, 5, true, true, "", "", "", Source::assumed, "length of ground the wheel sees through the track: the profile is averaged over it, centred on the wheel",
+          "0 (a point contact) to 5 m"},
+  KeySpec{"vehicle.driver_position", Dimension::length, "1.5 m", -20, 20, true, true, "", "", "", Source::assumed, "driver seat from the CG, positive forward, where the ride metrics are taken",
+          "within 20 m of the CG"},
+  KeySpec{"vehicle.unit_model", Dimension::choice, "isu", 0, 0, true, true, "isu|linear", "", "", Source::specification, "what sits between hull and wheel: the time-domain unit, or a linear spring and viscous damper (the check of the chain against the frequency domain)"},
+  KeySpec{"vehicle.linear_stiffness", Dimension::stiffness, "", 1e3, 1e9, true, true, "", "", "the unit's static stiffness dF_w/dW_D at SP", Source::assumed, "stiffness of the linear unit about the static load",
+          "1 kN/m to 1 GN/m", "vehicle.unit_model=linear"},
+  KeySpec{"vehicle.linear_damping", Dimension::damping, "10 kN s/m", 0, 1e7, true, true, "", "", "", Source::assumed, "viscous damping of the linear unit",
+          "0 to 10 MN s/m", "vehicle.unit_model=linear"},
+  // stops: the elastomer end stops beyond the travel (docs/model.md §14)
+  KeySpec{"stops.stiffness", Dimension::stiffness, "2 MN/m", 1e4, 1e10, true, true, "", "", "", Source::assumed, "secant stiffness of the elastomer end stop at the reference deflection",
+          "10 kN/m to 10 GN/m"},
+  KeySpec{"stops.exponent", Dimension::dimensionless, "2", 1, 5, true, true, "", "", "", Source::assumed, "progressive exponent n of the stop: F = k d_r (d / d_r)^n",
+          "1 (linear) to 5 (very progressive)"},
+  KeySpec{"stops.reference_deflection", Dimension::length, "20 mm", 1e-4, 0.2, true, true, "", "", "", Source::assumed, "deflection d_r at which the stop has its stated stiffness; also where its damping reaches full value",
+          "0.1 mm to 200 mm"},
+  KeySpec{"stops.damping", Dimension::damping, "20 kN s/m", 0, 1e8, true, true, "", "", "", Source::assumed, "damping of the stop at full contact (scaled by min(1, d / d_r) so that the force is continuous)",
+          "0 to 100 MN s/m"},
+  // firing: the recoil of the gun (docs/model.md §14)
+  KeySpec{"firing.impulse", Dimension::impulse, "24 kN s", 0, 1e6, false, true, "", "", "", Source::assumed, "impulse of the recoil force (ESTIMATE: the momentum of a 120 mm round's projectile and propellant gases)",
+          "up to 1 MN s"},
+  KeySpec{"firing.duration", Dimension::time, "0.12 s", 1e-3, 10, true, true, "", "", "", Source::assumed, "duration of the half-sine recoil force (ESTIMATE: the recoil stroke's time)",
+          "1 ms to 10 s"},
+  KeySpec{"firing.trunnion_position", Dimension::length, "0.3 m", -20, 20, true, true, "", "", "", Source::assumed, "trunnion from the CG, positive forward",
+          "within 20 m of the CG"},
+  KeySpec{"firing.trunnion_height", Dimension::length, "1.2 m", -10, 10, true, true, "", "", "", Source::assumed, "trunnion above the CG",
+          "within 10 m of the CG"},
+  KeySpec{"firing.elevation", Dimension::angle, "0 deg", -0.5 * kPi, 0.5 * kPi, false, false, "", "", "", Source::assumed, "barrel elevation above the hull's horizontal",
+          "within +-90 deg"},
+  // ride: limits and sampling of the ride studies (docs/model.md §13, §14)
+  KeySpec{"ride.absorbed_power_limit", Dimension::power, "6 W", 0, 1e4, false, true, "", "", "", Source::specification, "absorbed power at the driver seat that limits the ride speed (the U.S. Army's 6 W)",
+          "up to 10 kW"},
+  KeySpec{"ride.shock_limit", Dimension::acceleration, "2.5 g", 0, 1e4, false, true, "", "", "", Source::specification, "peak driver acceleration (30 Hz low-pass) that limits the speed over an obstacle (the U.S. Army's 2.5 g)",
+          "up to 1000 g"},
+  KeySpec{"ride.sample_rate", Dimension::frequency, "500 Hz", 100, 1e5, true, true, "", "", "", Source::numerical, "samples per second of the driver's acceleration and the recorded time series (the filters need 30 Hz resolved)",
+          "100 Hz (3 samples per period at 30 Hz) to 100 kHz"},
 };
 
 constexpr std::array kCrossChecks{
@@ -169,6 +220,7 @@ constexpr std::array kCrossChecks{
   CrossCheck{"motion.frequency, motion.max_velocity", "exactly one of the two"},
   CrossCheck{"hydraulics.main_volume, cylinders.main_diameter, linkage.crank_length, linkage.rod_length, linkage.pin_offset, motion.full_jounce, motion.full_rebound", "the main chamber keeps oil over the travel: V_m = main_volume - (pi/4) main_diameter^2 d_m > 0 at the largest piston displacement d_m"},
   CrossCheck{"motion.offset, motion.amplitude, motion.full_jounce, motion.full_rebound", "with motion.kind = sine or chirp, offset - amplitude >= -full_rebound and offset + amplitude <= full_jounce (the motion stays within the travel)"},
+  CrossCheck{"vehicle.stations", "at least one station, no two closer than 1 mm"},
 };
 // clang-format on
 
@@ -234,6 +286,34 @@ full_rebound = "120.2 mm"
 samples_per_cycle = 2000
 cycles = 2
 relative_tolerance = 1e-6
+
+[vehicle]
+stations = ["1.95 m", "1.17 m", "0.39 m", "-0.39 m", "-1.17 m", "-1.95 m"]
+sides = 2
+unsprung_mass = "250 kg"
+pad_stiffness = "2 MN/m"
+pad_damping = "4.5 kN s/m"
+contact_length = "0.25 m"
+driver_position = "1.5 m"
+unit_model = "isu"
+
+[stops]
+stiffness = "2 MN/m"
+exponent = 2
+reference_deflection = "20 mm"
+damping = "20 kN s/m"
+
+[firing]
+impulse = "24 kN s"
+duration = "0.12 s"
+trunnion_position = "0.3 m"
+trunnion_height = "1.2 m"
+elevation = "0 deg"
+
+[ride]
+absorbed_power_limit = "6 W"
+shock_limit = "2.5 g"
+sample_rate = "500 Hz"
 )";
 
 std::string section_of(std::string_view key) { return std::string(key.substr(0, key.find('.'))); }
@@ -295,10 +375,52 @@ std::string range_text(const KeySpec& s) {
   return out;
 }
 
+// Parses and range-checks a list of lengths ("1.95 m, -1.95 m"): at least
+// one, each finite and in range, no two within 1 mm; errors name the element.
+std::vector<double> parse_length_list(const KeySpec& s, const RawValue& v) {
+  const std::string name(s.key);
+  std::vector<double> out;
+  std::string_view rest = v.text;
+  std::size_t index = 0;
+  while (true) {
+    const auto comma = rest.find(',');
+    std::string_view item = rest.substr(0, comma);
+    while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+    while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+    if (item.empty() && comma == std::string_view::npos && out.empty()) break;
+    const std::string element = fmt::format("{}[{}]", name, index);
+    if (item.empty()) {
+      throw InputError(fmt::format("{} = \"{}\": {} is empty (a list of lengths, e.g. [\"1.95 m\", \"-1.95 m\"]; from {})",
+                                   name, excerpt(v.text), element, v.origin));
+    }
+    const double x = units::parse_quantity(item, Dimension::length, element);
+    if (!in_allowed_range(s, x)) {
+      throw InputError(fmt::format("{} = {}: must be {} (length m; from {})", element, excerpt(item), range_text(s),
+                                   v.origin));
+    }
+    for (std::size_t j = 0; j < out.size(); ++j) {
+      if (std::fabs(out[j] - x) < 1e-3) {
+        throw InputError(fmt::format("{} = {}: within 1 mm of {}[{}] = {} (each station once; from {})", element,
+                                     excerpt(item), name, j, units::format_quantity(out[j], Dimension::length),
+                                     v.origin));
+      }
+    }
+    out.push_back(x);
+    ++index;
+    if (comma == std::string_view::npos) break;
+    rest = rest.substr(comma + 1);
+  }
+  if (out.empty()) {
+    throw InputError(fmt::format("{} = \"{}\": must list at least one length (from {})", name, excerpt(v.text), v.origin));
+  }
+  return out;
+}
+
 // Parses and range-checks one value; NaN fails every comparison.
 double parse_checked(const KeySpec& s, const RawValue& v) {
   const std::string name(s.key);
   double x = 0;
+  if (s.dim == Dimension::length_list) return static_cast<double>(parse_length_list(s, v).size());
   if (s.dim == Dimension::count) {
     x = units::parse_quantity(v.text, Dimension::dimensionless, name);
     if (!(x == std::floor(x))) {
@@ -358,6 +480,13 @@ class Reader {
   }
 
   int count(std::string_view key) const { return static_cast<int>(number(key)); }
+
+  std::vector<double> lengths(std::string_view key) const {
+    const KeySpec& s = *find_key(key);
+    const auto it = values_.find(std::string(key));
+    if (it == values_.end()) return parse_length_list(s, RawValue{std::string(s.default_value), true, "default"});
+    return parse_length_list(s, it->second);
+  }
 
   std::string choice(std::string_view key) const {
     const KeySpec& s = *find_key(key);
@@ -790,6 +919,21 @@ void Config::merge_toml(std::string_view text, std::string_view origin, std::str
       } else if (const auto* f = value.as_floating_point()) {
         raw.text = units::format_number(f->get());
         if (!std::isfinite(f->get())) throw InputError(fmt::format("{} = {}: must be finite ({})", key, raw.text, where));
+      } else if (const auto* arr = value.as_array(); arr != nullptr && s.dim == Dimension::length_list) {
+        // A list of lengths: held as its comma-separated text, parsed at resolution.
+        for (auto&& item : *arr) {
+          if (!raw.text.empty()) raw.text += ", ";
+          if (const auto* is = item.as_string()) {
+            raw.text += is->get();
+          } else if (const auto* ii = item.as_integer()) {
+            raw.text += fmt::format("{}", ii->get());
+          } else if (const auto* fi = item.as_floating_point()) {
+            raw.text += units::format_number(fi->get());
+          } else {
+            throw InputError(fmt::format("{}: {} must be an array of lengths, e.g. [\"1.95 m\", \"-1.95 m\"]", where, key));
+          }
+        }
+        raw.quoted = true;
       } else {
         throw InputError(fmt::format("{}: {} must be a number or a string with a unit, e.g. \"{}\"", where, key,
                                      s.default_value.empty() ? "1" : s.default_value));
@@ -994,6 +1138,50 @@ UnitParams Config::resolve() const {
   return p;
 }
 
+VehicleConfig Config::resolve_vehicle() const {
+  const Reader r(values_);
+  VehicleConfig c;
+  c.unit = resolve();
+  VehicleParams& v = c.vehicle;
+  v.stations_m = r.lengths("vehicle.stations");
+  v.sides = r.count("vehicle.sides");
+  v.unsprung_mass_kg = r.number("vehicle.unsprung_mass");
+  v.pad_stiffness_N_m = r.number("vehicle.pad_stiffness");
+  v.pad_damping_N_s_m = r.number("vehicle.pad_damping");
+  v.contact_length_m = r.number("vehicle.contact_length");
+  v.driver_position_m = r.number("vehicle.driver_position");
+  v.unit_model = r.choice("vehicle.unit_model") == "linear" ? UnitModelKind::linear : UnitModelKind::isu;
+  // Derived: the units carry the hull at SP; the Marder's pitch inertia scaled by the mass.
+  const UnitModel unit = make_unit(c.unit);
+  const double static_load_N =
+      unit_forces(unit, solve_kinematics(unit.linkage, 0.0, 0.0), unit.gas.charge_pressure_Pa, 0.0).wheel_force_undamped_N;
+  const double units_count = static_cast<double>(v.stations_m.size()) * v.sides;
+  v.sprung_mass_kg =
+      r.has("vehicle.sprung_mass") ? r.number("vehicle.sprung_mass") : units_count * static_load_N / kGravity_m_s2;
+  v.pitch_inertia_kg_m2 =
+      r.has("vehicle.pitch_inertia") ? r.number("vehicle.pitch_inertia") : 98183.0 * v.sprung_mass_kg / 25000.0;
+  if (v.unit_model == UnitModelKind::linear) {
+    v.linear_stiffness_N_m = r.optional_number("vehicle.linear_stiffness");
+    v.linear_damping_N_s_m = r.number("vehicle.linear_damping");
+  }
+  StopParams& st = c.stops;
+  st.stiffness_N_m = r.number("stops.stiffness");
+  st.exponent = r.number("stops.exponent");
+  st.reference_deflection_m = r.number("stops.reference_deflection");
+  st.damping_N_s_m = r.number("stops.damping");
+  FiringParams& f = c.firing;
+  f.impulse_N_s = r.number("firing.impulse");
+  f.duration_s = r.number("firing.duration");
+  f.trunnion_position_m = r.number("firing.trunnion_position");
+  f.trunnion_height_m = r.number("firing.trunnion_height");
+  f.elevation_rad = r.number("firing.elevation");
+  RideParams& ride = c.ride;
+  ride.absorbed_power_limit_W = r.number("ride.absorbed_power_limit");
+  ride.shock_limit_m_s2 = r.number("ride.shock_limit");
+  ride.sample_rate_Hz = r.number("ride.sample_rate");
+  return c;
+}
+
 std::string Config::to_toml() const {
   const UnitParams p = resolve();
   const Reader r(values_);
@@ -1047,6 +1235,8 @@ std::string Config::to_toml() const {
                          q(make_unit(p).gas.charge_pressure_Pa, k.dim));
     } else if (!k.exclusive_with.empty()) {
       out += fmt::format("# {}: not set ({} is given)\n", name, k.exclusive_with);
+    } else if (!k.derived.empty()) {
+      out += fmt::format("# {}: derived: {}\n", name, k.derived);
     }
   }
   return out;

@@ -83,6 +83,21 @@ constexpr std::array kUnits{
     UnitEntry{"N/m", Dimension::stiffness, 0, 1.0, 1.0, 0.0},
     UnitEntry{"kN/m", Dimension::stiffness, 3, 1.0, 1.0, 0.0},
     UnitEntry{"N/mm", Dimension::stiffness, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"MN/m", Dimension::stiffness, 6, 1.0, 1.0, 0.0},
+    UnitEntry{"kg", Dimension::mass, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"t", Dimension::mass, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"lb", Dimension::mass, 0, 0.45359237, 1.0, 0.0},
+    UnitEntry{"kg m^2", Dimension::inertia, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"t m^2", Dimension::inertia, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"N s/m", Dimension::damping, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"kN s/m", Dimension::damping, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"N s", Dimension::impulse, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"kN s", Dimension::impulse, 3, 1.0, 1.0, 0.0},
+    UnitEntry{"m/s^2", Dimension::acceleration, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"g", Dimension::acceleration, 0, 9.80665, 1.0, 0.0},
+    UnitEntry{"m", Dimension::length_list, 0, 1.0, 1.0, 0.0},
+    UnitEntry{"mm", Dimension::length_list, -3, 1.0, 1.0, 0.0},
+    UnitEntry{"in", Dimension::length_list, -4, 254.0, 1.0, 0.0},
 };
 
 const UnitEntry* find_unit(std::string_view symbol) {
@@ -126,6 +141,12 @@ std::string_view si_unit(Dimension dim) {
     case Dimension::energy: return "J";
     case Dimension::power: return "W";
     case Dimension::stiffness: return "N/m";
+    case Dimension::mass: return "kg";
+    case Dimension::inertia: return "kg m^2";
+    case Dimension::damping: return "N s/m";
+    case Dimension::impulse: return "N s";
+    case Dimension::acceleration: return "m/s^2";
+    case Dimension::length_list: return "m";
     case Dimension::dimensionless:
     case Dimension::count:
     case Dimension::choice:
@@ -143,6 +164,8 @@ std::string_view display_unit(Dimension dim) {
     case Dimension::volume: return "L";
     case Dimension::energy: return "kJ";
     case Dimension::stiffness: return "kN/m";
+    case Dimension::impulse: return "kN s";
+    case Dimension::damping: return "kN s/m";
     default: return si_unit(dim);
   }
 }
@@ -150,7 +173,7 @@ std::string_view display_unit(Dimension dim) {
 std::string column_suffix(Dimension dim) {
   std::string out;
   for (const char c : si_unit(dim)) {
-    if (c == '/') {
+    if (c == '/' || c == ' ') {
       out += '_';
     } else if (c != '^') {
       out += c;
@@ -177,6 +200,12 @@ std::string_view dimension_name(Dimension dim) {
     case Dimension::energy: return "energy";
     case Dimension::power: return "power";
     case Dimension::stiffness: return "stiffness";
+    case Dimension::mass: return "mass";
+    case Dimension::inertia: return "moment of inertia";
+    case Dimension::damping: return "damping coefficient";
+    case Dimension::impulse: return "impulse";
+    case Dimension::acceleration: return "acceleration";
+    case Dimension::length_list: return "list of lengths";
     case Dimension::choice: return "choice";
     case Dimension::text: return "text";
   }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "isusim/config/params.h"
+#include "isusim/config/vehicle_params.h"
 #include "isusim/core/units.h"
 
 namespace isusim::config {
@@ -137,6 +138,10 @@ class Config {
   /// Validates everything and returns the parameters.
   /// @throws InputError naming the key(s), value(s) with units and what is allowed.
   UnitParams resolve() const;
+
+  /// Validates everything, the vehicle's sections too, and returns the
+  /// vehicle with its units (docs/model.md §14). @throws InputError as resolve().
+  VehicleConfig resolve_vehicle() const;
 
   /// The configuration as TOML that reads back to the same resolution;
   /// derived and solved values are shown as comments.

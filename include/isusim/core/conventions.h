@@ -29,5 +29,7 @@ inline constexpr std::string_view branch_name(Branch b) {
 }
 
 inline constexpr double kPi = 3.14159265358979323846;
+/// Standard gravity (m/s^2): the weight of the vehicle and the unit "g".
+inline constexpr double kGravity_m_s2 = 9.80665;
 
 }  // namespace isusim

@@ -29,6 +29,12 @@ enum class Dimension {
   energy,         ///< J (summary metrics: damping energy)
   power,          ///< W (summary metrics: absorbed power)
   stiffness,      ///< N/m (summary metrics: spring rate)
+  mass,           ///< kg
+  inertia,        ///< kg m^2 (moment of inertia)
+  damping,        ///< N s/m (viscous damping coefficient)
+  impulse,        ///< N s
+  acceleration,   ///< m/s^2
+  length_list,    ///< a comma-separated list of lengths, m each (a TOML array of lengths)
   choice,         ///< one of a list of words
   text,           ///< free text, such as a file path (no unit, no range)
 };

@@ -1,0 +1,141 @@
+// isusim ride, ride-limit, obstacle, fire: the tracked vehicle on its units
+// (docs/model.md §14): ride metrics over a course per speed, the undamped
+// modes, the mobility curve against RMS roughness, half-round obstacles and
+// the gun's recoil (studies/vehicle_study.h).
+#include <algorithm>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "cli_common.h"
+#include "course_options.h"
+#include "progress.h"
+#include "isusim/core/error.h"
+#include "isusim/studies/vehicle_study.h"
+
+namespace isusim::cli {
+namespace {
+
+int default_threads() { return static_cast<int>(std::max(1U, std::thread::hardware_concurrency())); }
+
+StudyProgress progress_of(Progress& p) {
+  return [&p](std::size_t done, std::size_t total, const std::string& note) { p(done, total, note); };
+}
+
+constexpr const char* kSpeedsHelp = "speeds FROM:TO:COUNT (linear, both ends) or a list A,B,..., e.g. \"10km/h:60km/h:11\"";
+
+}  // namespace
+
+void add_ride_command(CLI::App& app) {
+  auto opts = std::make_shared<CommonOptions>();
+  auto course = std::make_shared<std::string>();
+  auto text = std::make_shared<CourseOptionText>();
+  auto speeds = std::make_shared<std::string>("10km/h:60km/h:11");
+  auto record = std::make_shared<std::string>();
+  auto modes = std::make_shared<bool>(false);
+  auto threads = std::make_shared<int>(default_threads());
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "ride", "the vehicle over a course at each speed: absorbed power, ISO 2631-1 Wk RMS and VDV, peak, pitch, "
+              "per unit pressure, travel, stops, damper power; the ride-limiting speed (--modes: the undamped modes)");
+  add_common_options(cmd, *opts);
+  cmd->add_option("course", *course,
+                  "iso8608:A..H, rms:LENGTH (e.g. rms:1.5in), halfround:HEIGHT or file:PATH (CSV x_m,z_m)");
+  add_course_options(cmd, *text);
+  cmd->add_option("--speeds", *speeds, kSpeedsHelp)->capture_default_str();
+  cmd->add_option("--record", *record, "also write the time series at this speed (record.csv), e.g. \"30 km/h\"");
+  cmd->add_flag("--modes", *modes, "the undamped natural frequencies and mode shapes at static equilibrium instead");
+  cmd->add_option("--threads", *threads, "worker threads over the speeds (default: all cores; results identical)");
+  cmd->add_flag("--quiet", *quiet, "no progress on stderr");
+  cmd->callback([=]() {
+    const VehicleConfig c = load_config(*opts).resolve_vehicle();
+    if (*modes) {
+      finish(*opts, "modes", modes_study(c));
+      return;
+    }
+    if (course->empty()) throw InputError("COURSE: give a course (iso8608:D, rms:1.5in, halfround:8in, file:PATH) or --modes");
+    terrain::CourseOptions co = parse_course_options(*text);
+    const terrain::CourseSpec spec = terrain::parse_course(*course, "COURSE");
+    if (!co.length_m && spec.kind != terrain::CourseKind::file) co.length_m = 500.0;
+    const terrain::Course k = terrain::make_course(spec, co);
+    const std::vector<double> v = parse_quantity_range(*speeds, units::Dimension::velocity, "--speeds");
+    std::optional<double> rec;
+    if (!record->empty()) rec = parse_option_quantity(*record, units::Dimension::velocity, "--record");
+    Progress p("ride", "runs", *quiet || opts->json);
+    StudyResult r = ride_study(c, k, v, *threads, rec, progress_of(p));
+    p.finish();
+    finish(*opts, "ride", r);
+  });
+}
+
+void add_ride_limit_command(CLI::App& app) {
+  auto opts = std::make_shared<CommonOptions>();
+  auto text = std::make_shared<CourseOptionText>();
+  auto rms = std::make_shared<std::string>("0.5in:4in:8");
+  auto speeds = std::make_shared<std::string>("5km/h:60km/h:12");
+  auto threads = std::make_shared<int>(default_threads());
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "ride-limit", "the mobility curve: the ride-limiting speed (absorbed power = ride.absorbed_power_limit) "
+                    "against the RMS roughness of RMS courses");
+  add_common_options(cmd, *opts);
+  add_course_options(cmd, *text);
+  cmd->add_option("--rms", *rms, "detrended RMS elevations FROM:TO:COUNT or a list, e.g. \"0.5in:4in:8\"")
+      ->capture_default_str();
+  cmd->add_option("--speeds", *speeds, kSpeedsHelp)->capture_default_str();
+  cmd->add_option("--threads", *threads, "worker threads over the runs (default: all cores; results identical)");
+  cmd->add_flag("--quiet", *quiet, "no progress on stderr");
+  cmd->callback([=]() {
+    const VehicleConfig c = load_config(*opts).resolve_vehicle();
+    terrain::CourseOptions co = parse_course_options(*text);
+    if (!co.length_m) co.length_m = 500.0;
+    const std::vector<double> r = parse_quantity_range(*rms, units::Dimension::length, "--rms");
+    const std::vector<double> v = parse_quantity_range(*speeds, units::Dimension::velocity, "--speeds");
+    Progress p("ride-limit", "runs", *quiet || opts->json);
+    StudyResult out = ride_limit_study(c, r, v, co, *threads, progress_of(p));
+    p.finish();
+    finish(*opts, "ride-limit", out);
+  });
+}
+
+void add_obstacle_command(CLI::App& app) {
+  auto opts = std::make_shared<CommonOptions>();
+  auto heights = std::make_shared<std::string>("4in:12in:5");
+  auto speeds = std::make_shared<std::string>("5km/h:40km/h:8");
+  auto threads = std::make_shared<int>(default_threads());
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "obstacle", "half-round obstacles: the driver's peak acceleration (30 Hz low-pass) against speed per height and "
+                  "the speed at which it reaches ride.shock_limit");
+  add_common_options(cmd, *opts);
+  cmd->add_option("--heights", *heights, "half-round heights FROM:TO:COUNT or a list, e.g. \"4in:12in:5\"")
+      ->capture_default_str();
+  cmd->add_option("--speeds", *speeds, kSpeedsHelp)->capture_default_str();
+  cmd->add_option("--threads", *threads, "worker threads over the runs (default: all cores; results identical)");
+  cmd->add_flag("--quiet", *quiet, "no progress on stderr");
+  cmd->callback([=]() {
+    const VehicleConfig c = load_config(*opts).resolve_vehicle();
+    const std::vector<double> h = parse_quantity_range(*heights, units::Dimension::length, "--heights");
+    const std::vector<double> v = parse_quantity_range(*speeds, units::Dimension::velocity, "--speeds");
+    Progress p("obstacle", "runs", *quiet || opts->json);
+    StudyResult out = obstacle_study(c, h, v, *threads, progress_of(p));
+    p.finish();
+    finish(*opts, "obstacle", out);
+  });
+}
+
+void add_fire_command(CLI::App& app) {
+  auto opts = std::make_shared<CommonOptions>();
+  auto duration = std::make_shared<std::string>("4 s");
+  CLI::App* cmd = app.add_subcommand(
+      "fire", "the gun's recoil from rest ([firing]): peak pitch, pitch rate and driver acceleration, settling of the "
+              "pitch to 5 %, peak unit pressures per station");
+  add_common_options(cmd, *opts);
+  cmd->add_option("--duration", *duration, "time simulated from the shot, e.g. \"4 s\"")->capture_default_str();
+  cmd->callback([=]() {
+    const VehicleConfig c = load_config(*opts).resolve_vehicle();
+    finish(*opts, "fire", fire_study(c, parse_option_quantity(*duration, units::Dimension::time, "--duration")));
+  });
+}
+
+}  // namespace isusim::cli

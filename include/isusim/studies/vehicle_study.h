@@ -1,0 +1,91 @@
+// The vehicle studies of `isusim ride`, `ride --modes`, `ride-limit`,
+// `obstacle` and `fire`, and of the Python package (docs/model.md §14; the
+// JSON keys and CSV columns in README, "Vehicle ride"). Each run starts from
+// the static equilibrium; runs over speeds, roughnesses and heights are
+// spread over `threads` threads with results identical to one thread (each
+// run is independent and the rows are put in order).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "isusim/config/vehicle_params.h"
+#include "isusim/core/units.h"
+#include "isusim/studies/studies.h"
+#include "isusim/terrain/course.h"
+#include "isusim/vehicle/simulate.h"
+
+namespace isusim {
+
+/// Called after each run: (runs done, runs in all, a note of the run).
+using StudyProgress = std::function<void(std::size_t, std::size_t, const std::string&)>;
+
+/// The metrics of one run over a course at one speed.
+struct RideMetrics {
+  double speed_m_s = 0;
+  double absorbed_power_W = 0;
+  double wk_rms_m_s2 = 0;
+  double vdv_m_s175 = 0;
+  double accel_peak_m_s2 = 0;          ///< after the 30 Hz low-pass
+  double pitch_rate_rms_rad_s = 0;
+  double pitch_acceleration_rms_rad_s2 = 0;
+  double damper_power_max_W = 0;       ///< the largest mean damper power of a unit
+  long stop_contacts = 0;              ///< of all units
+  double lift_off_fraction = 0;        ///< mean over the wheels
+  double energy_balance_relative = 0;
+  double duration_s = 0;
+  long steps = 0;
+  long valve_events = 0;               ///< of all units
+  std::vector<vehicle::StationSummary> stations;
+};
+
+/// Drives the course at one speed: the front wheel starts at the course's
+/// first knot, the run ends when the rear wheel leaves its last.
+/// `keep_series`: the result's series are kept too.
+RideMetrics ride_run(const vehicle::VehicleModel& v, const terrain::Course& course, double speed_m_s,
+                     vehicle::SimulationResult* series = nullptr);
+
+/// Where `y` first crosses `limit` upward along increasing x (linear
+/// interpolation), or nothing.
+std::optional<double> crossing(const std::vector<double>& x, const std::vector<double>& y, double limit);
+
+/// isusim ride: tables "ride" (a row per speed), "units" (a row per speed and
+/// station), "record" (with `record_speed_m_s`: the time series at that speed);
+/// summary: course, rows, ride_limiting_speed_m_s (null with a note), ...
+StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, const std::vector<double>& speeds_m_s,
+                       int threads, std::optional<double> record_speed_m_s = std::nullopt,
+                       const StudyProgress& progress = {});
+
+/// isusim ride --modes: {"modes": [{"frequency_Hz", "label", "shape"}]} ascending, and the table "modes".
+StudyResult modes_study(const VehicleConfig& c);
+
+/// isusim ride-limit: for each RMS roughness an RMS course (rms:VALUE, the
+/// length and seed of `options`) driven at every speed; table "ride_limit"
+/// (rms_m, ride_limiting_speed_m_s) and "ride" (rms_m, speed_m_s, metrics).
+StudyResult ride_limit_study(const VehicleConfig& c, const std::vector<double>& rms_m,
+                             const std::vector<double>& speeds_m_s, const terrain::CourseOptions& options, int threads,
+                             const StudyProgress& progress = {});
+
+/// isusim obstacle: half-rounds of each height at each speed; table
+/// "obstacle" (height_m, speed_m_s, accel_peak_m_s2, ...), summary per height
+/// the speed at which the peak reaches ride.shock_limit (null if it does not).
+StudyResult obstacle_study(const VehicleConfig& c, const std::vector<double>& heights_m,
+                           const std::vector<double>& speeds_m_s, int threads, const StudyProgress& progress = {});
+
+/// isusim fire: the recoil's response from rest over `duration_s`; table
+/// "fire" (the time series), summary: peaks, settling time, per station.
+StudyResult fire_study(const VehicleConfig& c, double duration_s);
+
+}  // namespace isusim
+
+namespace isusim {
+
+/// Values of a dimension from "FROM:TO:COUNT" (linear, both ends included)
+/// or a list "A,B,C", each a quantity with a unit ("10km/h:60km/h:11",
+/// "4in:12in:5"). @throws InputError naming `option`.
+std::vector<double> parse_quantity_range(std::string_view text, units::Dimension dim, std::string_view option);
+
+}  // namespace isusim

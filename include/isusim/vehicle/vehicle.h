@@ -1,0 +1,193 @@
+// The tracked vehicle on its units in the pitch plane (docs/model.md §14):
+// constants, the layout of the ODE state, the right-hand side as a pure
+// function of the state, the valve memories and the excitation (ground and
+// gun), the static equilibrium (solved, not integrated) and the linearised
+// undamped modes. The integration lives in vehicle/ride.h.
+//
+// Coordinates (world frame, z up, x forward; all from the reference pose at
+// which every unit is at SP and the hull level):
+//   z, theta            heave of the CG and pitch of the hull (nose up positive)
+//   z_w[j]              height of the wheel of station j
+// Station j's pivot lies x_j ahead of the CG on the hull at the CG's height;
+// its height is z + x_j sin(theta) (no small-angle simplification), its
+// horizontal position x_j cos(theta). The unit's wheel displacement is
+// W_D = z_w - (z + x_j sin theta), positive in jounce. The `sides` units of a
+// station see the same ground and have identical states: the model integrates
+// one per station and multiplies its force by `sides` (exact in the pitch plane).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "isusim/config/vehicle_params.h"
+#include "isusim/terrain/profile.h"
+#include "isusim/transient/hydraulic_model.h"
+
+namespace isusim::vehicle {
+
+/// Constants of the vehicle, computed once from validated parameters.
+struct VehicleModel {
+  VehicleConfig config;
+  HydraulicModel unit;              ///< the time-domain unit (also holds the quasi-static parts)
+  std::size_t stations = 0;
+  double sides = 2;
+  double static_load_N = 0;         ///< the unit's undamped wheel force at SP at rest
+  double pad_preload_m = 0;         ///< pad compression at the reference pose: (static_load + m_u g) / k_pad
+  double linear_stiffness_N_m = 0;  ///< linear unit: k (given, or the unit's static stiffness at SP)
+  double linear_damping_N_s_m = 0;
+  std::size_t unit_states = 0;      ///< per station: 0 (linear), 2 or 3 (the unit's)
+  std::size_t size = 0;             ///< of the ODE state
+  double full_jounce_m = 0;
+  double full_rebound_m = 0;
+  bool isu() const { return config.vehicle.unit_model == UnitModelKind::isu; }
+};
+
+/// @throws InputError naming the key on parameters the vehicle cannot use.
+VehicleModel make_vehicle(const VehicleConfig& config);
+
+/// The unit's static stiffness dF_w/dW_D at rest at W_D (the gas on its
+/// quasi-static curve), a central difference over +-0.1 mm.
+double unit_static_stiffness_N_m(const HydraulicModel& m, double wheel_displacement_m);
+
+// The layout of the state vector y.
+inline constexpr std::size_t kHeave = 0;
+inline constexpr std::size_t kPitch = 1;
+inline constexpr std::size_t kHeaveRate = 2;
+inline constexpr std::size_t kPitchRate = 3;
+inline constexpr std::size_t wheel_index(std::size_t j) { return 4 + 2 * j; }
+inline constexpr std::size_t wheel_rate_index(std::size_t j) { return 5 + 2 * j; }
+std::size_t unit_index(const VehicleModel& v, std::size_t j);
+
+/// What drives the vehicle: the ground at constant speed and the gun.
+struct Excitation {
+  const terrain::Profile* profile = nullptr;  ///< nullptr: flat ground at height 0
+  double speed_m_s = 0;
+  double start_x_m = 0;                        ///< the CG's position along the profile at t = 0
+  bool firing = false;                         ///< the recoil force of [firing], starting at t = 0
+};
+
+/// The ground under station j: height averaged over the contact length and its rate.
+struct GroundPoint {
+  double height_m = 0;
+  double rate_m_s = 0;
+};
+GroundPoint ground_at(const VehicleModel& v, const Excitation& ex, std::size_t j, double t_s, double theta_rad,
+                      double theta_rate_rad_s);
+
+/// The recoil force (half-sine of the impulse over the duration), N, >= 0.
+double recoil_force_N(const FiringParams& f, double t_s);
+
+/// The elastomer stop's force on the wheel displacement W (positive pushes
+/// the wheel down and the hull up, as F_w), its elastic energy and whether
+/// it is in contact.
+struct StopForce {
+  double force_N = 0;
+  double energy_J = 0;
+  bool contact = false;
+};
+StopForce stop_force(const VehicleModel& v, double W_m, double W_dot_m_s);
+
+/// The pad's force (pushes only), its elastic energy 1/2 k max(delta, 0)^2.
+struct PadForce {
+  double force_N = 0;
+  double energy_J = 0;
+  double compression_m = 0;
+  double compression_rate_m_s = 0;
+};
+PadForce pad_force(const VehicleModel& v, double compression_m, double compression_rate_m_s);
+
+/// One station at one instant.
+struct StationOutputs {
+  double W_D_m = 0;
+  double W_D_dot_m_s = 0;
+  double unit_force_N = 0;      ///< F_w of one unit
+  double stop_force_N = 0;
+  double pad_force_N = 0;
+  double ground_m = 0;
+  double ground_rate_m_s = 0;
+  bool stop_contact = false;
+  UnitEvaluation unit;          ///< the time-domain unit's evaluation (isu)
+  PadForce pad;
+  StopForce stop;
+};
+
+/// The rates and outputs of the whole vehicle.
+struct VehicleEvaluation {
+  std::vector<double> ydot;
+  std::vector<StationOutputs> stations;
+  double heave_acceleration_m_s2 = 0;
+  double pitch_acceleration_rad_s2 = 0;
+  double recoil_force_N = 0;
+  double recoil_power_W = 0;    ///< the recoil force's power on the hull
+};
+
+/// Pure: the rates at (t, y) with the valve memories (one per station; empty for linear).
+/// @throws InputError for a state outside a unit's validity (the linkage cannot reach W_D).
+void evaluate(const VehicleModel& v, const Excitation& ex, double t_s, std::span<const double> y,
+              std::span<const ValveMemory> memories, VehicleEvaluation& out, bool with_unit_forces = true);
+
+/// Vertical acceleration of a point x ahead of the CG: z'' + x (cos theta theta'' - sin theta theta'^2).
+double point_acceleration_m_s2(std::span<const double> y, const VehicleEvaluation& e, double x_m);
+
+/// Energies stored in the vehicle (J), relative to the reference pose:
+/// kinetic, potential (gravity), pads, stops and units (oil and gas, or the linear spring).
+struct StoredEnergies {
+  double kinetic_J = 0;
+  double potential_J = 0;
+  double pads_J = 0;
+  double stops_J = 0;
+  double units_J = 0;
+  double total() const { return kinetic_J + potential_J + pads_J + stops_J + units_J; }
+};
+StoredEnergies stored_energies(const VehicleModel& v, std::span<const double> y, const VehicleEvaluation& e);
+
+/// Powers (W): work into the vehicle and dissipation, each positive as named.
+struct VehiclePowers {
+  double ground_W = 0;          ///< sum of pad force times ground rate
+  double recoil_W = 0;
+  double unit_dissipation_W = 0;  ///< damper, friction, convected oil, gas heat (isu); c W'^2 (linear)
+  double pad_dissipation_W = 0;
+  double stop_dissipation_W = 0;
+};
+VehiclePowers vehicle_powers(const VehicleModel& v, const VehicleEvaluation& e);
+
+/// The static equilibrium on the ground of `ex` at t = 0 (flat: height 0):
+/// the hull settled on the units at rest (Newton on the force balance of
+/// hull and wheels), the units' states at rest. The state has zero rates.
+/// @throws NumericalError if it does not converge; InputError if the units
+/// cannot carry the hull within the linkage's reach.
+struct Equilibrium {
+  std::vector<double> y;
+  double force_residual_N = 0;  ///< largest |force balance| at the solution
+  long iterations = 0;
+};
+Equilibrium static_equilibrium(const VehicleModel& v, const Excitation& ex);
+
+/// The undamped modes linearised at the static equilibrium on flat ground:
+/// masses and the static stiffness of units (gas on its quasi-static curve)
+/// and pads (in contact), damping excluded.
+struct Mode {
+  double frequency_Hz = 0;
+  std::string label;              ///< "heave", "pitch", "wheel hop"
+  double heave_m = 0;             ///< shape, normalised to the largest mass-weighted component = 1
+  double pitch_rad = 0;
+  std::vector<double> wheels_m;
+};
+struct ModesResult {
+  std::vector<Mode> modes;        ///< ascending frequency
+  std::vector<std::vector<double>> mass;       ///< M (diagonal)
+  std::vector<std::vector<double>> stiffness;  ///< K
+  double unit_stiffness_N_m = 0;  ///< of one unit at its equilibrium position
+};
+ModesResult vehicle_modes(const VehicleModel& v);
+
+/// Eigen-decomposition of a symmetric matrix (cyclic Jacobi): eigenvalues
+/// ascending and the eigenvectors as columns.
+void symmetric_eigen(std::vector<std::vector<double>> a, std::vector<double>& values,
+                     std::vector<std::vector<double>>& vectors);
+
+}  // namespace isusim::vehicle

@@ -1,0 +1,528 @@
+#include "isusim/studies/vehicle_study.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <fmt/format.h>
+#include <mutex>
+#include <thread>
+
+#include "isusim/core/error.h"
+#include "isusim/core/units.h"
+#include "isusim/ride/ride_metrics.h"
+#include "isusim/vehicle/vehicle.h"
+
+namespace isusim {
+namespace {
+
+using json = nlohmann::ordered_json;
+using vehicle::SimulationResult;
+using vehicle::VehicleModel;
+
+// Runs job(i) for i < count on `threads` threads; rethrows the first failure in index order.
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& job,
+                  const StudyProgress& progress, const std::function<std::string(std::size_t)>& note) {
+  if (!(threads >= 1 && threads <= 1024)) throw InputError(fmt::format("--threads = {}: must be from 1 to 1024", threads));
+  std::vector<std::exception_ptr> errors(count);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::mutex mu;
+  const auto work = [&]() {
+    for (std::size_t i = next++; i < count; i = next++) {
+      try {
+        job(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+      const std::size_t d = ++done;
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(mu);
+        progress(d, count, note(i));
+      }
+    }
+  };
+  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(threads), count);
+  std::vector<std::thread> pool;
+  for (std::size_t k = 1; k < n; ++k) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+void check_speeds(const std::vector<double>& speeds, std::string_view option = "--speeds") {
+  if (speeds.empty()) throw InputError(fmt::format("{}: give at least one speed", option));
+  for (const double v : speeds) {
+    if (!(v > 0.0 && v <= 100.0)) {
+      throw InputError(fmt::format("{} = {}: every speed must be > 0 and <= 100 m/s (360 km/h)", option,
+                                   units::format_quantity(v, units::Dimension::velocity)));
+    }
+  }
+}
+
+double span_m(const VehicleModel& v) {
+  const auto& s = v.config.vehicle.stations_m;
+  return *std::max_element(s.begin(), s.end()) - *std::min_element(s.begin(), s.end());
+}
+double front_m(const VehicleModel& v) {
+  const auto& s = v.config.vehicle.stations_m;
+  return *std::max_element(s.begin(), s.end());
+}
+
+RideMetrics metrics_of(const VehicleModel& v, const SimulationResult& r, double speed, double duration) {
+  RideMetrics m;
+  m.speed_m_s = speed;
+  m.duration_s = duration;
+  const double dt = r.sample_dt_s;
+  const auto& a = r.driver_acceleration_m_s2;
+  m.absorbed_power_W = ride::absorbed_power_W(a, dt);
+  m.wk_rms_m_s2 = ride::weighted_rms_m_s2(a, dt, ride::Weighting::Wk);
+  m.vdv_m_s175 = ride::vdv_m_s175(a, dt, ride::Weighting::Wk);
+  m.accel_peak_m_s2 = ride::peak_lowpassed_m_s2(a, dt, std::min(30.0, 0.4 / dt), 4);
+  m.pitch_rate_rms_rad_s = ride::rms(r.pitch_rate_rad_s, "pitch_rate");
+  m.pitch_acceleration_rms_rad_s2 = ride::rms(r.pitch_acceleration_rad_s2, "pitch_acceleration");
+  m.energy_balance_relative = r.energy.relative_residual;
+  m.steps = r.steps;
+  m.valve_events = r.valve_events * static_cast<long>(v.sides);
+  double lift = 0;
+  for (const auto& s : r.stations) {
+    m.damper_power_max_W = std::max(m.damper_power_max_W, s.damper_mean_power_W);
+    m.stop_contacts += s.stop_contacts * static_cast<long>(v.sides);
+    lift += s.lift_off_fraction / static_cast<double>(r.stations.size());
+  }
+  m.lift_off_fraction = lift;
+  m.stations = r.stations;
+  return m;
+}
+
+const std::vector<std::string>& ride_columns() {
+  static const std::vector<std::string> c{"speed_m_s", "absorbed_power_W", "wk_rms_m_s2", "vdv_m_s175",
+                                          "accel_peak_m_s2", "pitch_rate_rms_rad_s", "pitch_acceleration_rms_rad_s2",
+                                          "damper_power_max_W", "stop_contacts", "lift_off_fraction",
+                                          "energy_balance_relative", "steps", "valve_events"};
+  return c;
+}
+std::vector<Cell> ride_cells(const RideMetrics& m) {
+  return {m.speed_m_s, m.absorbed_power_W, m.wk_rms_m_s2, m.vdv_m_s175, m.accel_peak_m_s2, m.pitch_rate_rms_rad_s,
+          m.pitch_acceleration_rms_rad_s2, m.damper_power_max_W, static_cast<double>(m.stop_contacts),
+          m.lift_off_fraction, m.energy_balance_relative, static_cast<double>(m.steps),
+          static_cast<double>(m.valve_events)};
+}
+json ride_json(const RideMetrics& m) {
+  json j;
+  const auto cells = ride_cells(m);
+  const auto& cols = ride_columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) j[cols[i]] = std::get<double>(cells[i]);
+  return j;
+}
+
+json station_json(const vehicle::StationSummary& s) {
+  return json{{"station_m", s.position_m},
+              {"peak_pressure_Pa", s.peak_main_pressure_Pa},
+              {"peak_unit_force_N", s.peak_unit_force_N},
+              {"travel_min_m", s.travel_min_m},
+              {"travel_max_m", s.travel_max_m},
+              {"stop_contacts", s.stop_contacts},
+              {"jounce_stop_contacts", s.jounce_stop_contacts},
+              {"rebound_stop_contacts", s.rebound_stop_contacts},
+              {"damper_mean_power_W", s.damper_mean_power_W},
+              {"lift_off_fraction", s.lift_off_fraction},
+              {"cavitation", s.cavitation}};
+}
+
+json vehicle_json(const VehicleModel& v) {
+  const VehicleParams& p = v.config.vehicle;
+  return json{{"sprung_mass_kg", p.sprung_mass_kg},
+              {"pitch_inertia_kg_m2", p.pitch_inertia_kg_m2},
+              {"stations_m", p.stations_m},
+              {"sides", p.sides},
+              {"units", static_cast<int>(v.stations) * p.sides},
+              {"unit_model", v.isu() ? "isu" : "linear"},
+              {"static_load_N", v.static_load_N},
+              {"driver_position_m", p.driver_position_m}};
+}
+
+std::string speed_text(double v) { return fmt::format("{:.4g} km/h", v * 3.6); }
+
+}  // namespace
+
+std::optional<double> crossing(const std::vector<double>& x, const std::vector<double>& y, double limit) {
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (y[i] >= limit) {
+      if (i == 0) return x[0];
+      const double f = (limit - y[i - 1]) / (y[i] - y[i - 1]);
+      return x[i - 1] + f * (x[i] - x[i - 1]);
+    }
+  }
+  return std::nullopt;
+}
+
+RideMetrics ride_run(const VehicleModel& v, const terrain::Course& course, double speed, SimulationResult* series) {
+  vehicle::Excitation ex;
+  ex.profile = &course.profile;
+  ex.speed_m_s = speed;
+  const double L_c = v.config.vehicle.contact_length_m;
+  // The front wheel's contact starts at the first knot; the run ends when the rear's leaves the last.
+  ex.start_x_m = course.profile.x_begin_m() - front_m(v) - 0.5 * L_c;
+  const double duration = (course.length_m + span_m(v) + L_c) / speed;
+  vehicle::SimulationOptions o;
+  o.duration_s = duration;
+  o.keep_series = series != nullptr;
+  SimulationResult r = vehicle::simulate(v, ex, o);
+  RideMetrics m = metrics_of(v, r, speed, duration);
+  if (series != nullptr) *series = std::move(r);
+  return m;
+}
+
+StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, const std::vector<double>& speeds,
+                       int threads, std::optional<double> record_speed, const StudyProgress& progress) {
+  check_speeds(speeds);
+  if (record_speed) check_speeds({*record_speed}, "--record");
+  const VehicleModel v = vehicle::make_vehicle(c);
+  std::vector<RideMetrics> rows(speeds.size());
+  parallel_for(
+      speeds.size(), threads, [&](std::size_t i) { rows[i] = ride_run(v, course, speeds[i]); }, progress,
+      [&](std::size_t i) { return fmt::format("{}: {:.3g} W", speed_text(speeds[i]), rows[i].absorbed_power_W); });
+  StudyResult out;
+  Table t(ride_columns());
+  Table u({"speed_m_s", "station_m", "peak_pressure_Pa", "peak_unit_force_N", "travel_min_m", "travel_max_m",
+           "stop_contacts", "damper_mean_power_W", "lift_off_fraction"});
+  json jrows = json::array();
+  std::vector<double> x;
+  std::vector<double> P;
+  for (const RideMetrics& m : rows) {
+    t.add_row(ride_cells(m));
+    json j = ride_json(m);
+    json st = json::array();
+    for (const auto& s : m.stations) {
+      u.add_row({m.speed_m_s, s.position_m, s.peak_main_pressure_Pa, s.peak_unit_force_N, s.travel_min_m,
+                 s.travel_max_m, static_cast<double>(s.stop_contacts), s.damper_mean_power_W, s.lift_off_fraction});
+      st.push_back(station_json(s));
+    }
+    j["stations"] = st;
+    jrows.push_back(j);
+    x.push_back(m.speed_m_s);
+    P.push_back(m.absorbed_power_W);
+  }
+  // The speeds in increasing order for the crossing.
+  std::vector<std::size_t> order(x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  std::vector<double> xs;
+  std::vector<double> Ps;
+  for (const std::size_t i : order) {
+    xs.push_back(x[i]);
+    Ps.push_back(P[i]);
+  }
+  const double limit = c.ride.absorbed_power_limit_W;
+  const std::optional<double> v_limit = crossing(xs, Ps, limit);
+  json& s = out.summary;
+  s["course"] = course.spec.text;
+  s["course_length_m"] = course.length_m;
+  s["seed"] = course.options.seed;
+  s["vehicle"] = vehicle_json(v);
+  s["absorbed_power_limit_W"] = limit;
+  if (v_limit) {
+    s["ride_limiting_speed_m_s"] = *v_limit;
+    s["ride_limiting_note"] = Ps.front() >= limit ? "the absorbed power reaches the limit at the lowest speed run"
+                                                  : "interpolated where the absorbed power crosses the limit";
+  } else {
+    s["ride_limiting_speed_m_s"] = nullptr;
+    s["ride_limiting_note"] = fmt::format("the absorbed power stays below {:.3g} W over the speeds run (up to {})",
+                                          limit, speed_text(xs.back()));
+  }
+  s["rows"] = jrows;
+  out.tables["ride"] = std::move(t);
+  out.tables["units"] = std::move(u);
+  if (record_speed) {
+    SimulationResult r;
+    const RideMetrics m = ride_run(v, course, *record_speed, &r);
+    std::vector<std::string> cols{"t_s", "driver_acceleration_m_s2", "heave_m", "pitch_rad", "pitch_rate_rad_s"};
+    for (std::size_t j = 0; j < v.stations; ++j) {
+      cols.push_back(fmt::format("W_D_{}_m", j + 1));
+      cols.push_back(fmt::format("F_unit_{}_N", j + 1));
+      cols.push_back(fmt::format("F_pad_{}_N", j + 1));
+      cols.push_back(fmt::format("p_m_{}_Pa", j + 1));
+      cols.push_back(fmt::format("ground_{}_m", j + 1));
+    }
+    Table rec(cols);
+    for (std::size_t i = 0; i < r.t_s.size(); ++i) {
+      std::vector<Cell> row{r.t_s[i], r.driver_acceleration_m_s2[i], r.heave_m[i], r.pitch_rad[i],
+                            r.pitch_rate_rad_s[i]};
+      for (std::size_t j = 0; j < v.stations; ++j) {
+        row.emplace_back(r.W_D_m[j][i]);
+        row.emplace_back(r.unit_force_N[j][i]);
+        row.emplace_back(r.pad_force_N[j][i]);
+        row.emplace_back(r.main_pressure_Pa[j][i]);
+        row.emplace_back(r.ground_m[j][i]);
+      }
+      rec.add_row(std::move(row));
+    }
+    out.tables["record"] = std::move(rec);
+    s["record"] = ride_json(m);
+  }
+  return out;
+}
+
+StudyResult modes_study(const VehicleConfig& c) {
+  const VehicleModel v = vehicle::make_vehicle(c);
+  const vehicle::ModesResult m = vehicle::vehicle_modes(v);
+  StudyResult out;
+  std::vector<std::string> cols{"mode", "frequency_Hz", "label", "heave_m", "pitch_rad"};
+  for (std::size_t j = 0; j < v.stations; ++j) cols.push_back(fmt::format("wheel_{}_m", j + 1));
+  Table t(cols);
+  json modes = json::array();
+  for (std::size_t k = 0; k < m.modes.size(); ++k) {
+    const vehicle::Mode& q = m.modes[k];
+    std::vector<Cell> row{static_cast<double>(k + 1), q.frequency_Hz, q.label, q.heave_m, q.pitch_rad};
+    for (const double w : q.wheels_m) row.emplace_back(w);
+    t.add_row(std::move(row));
+    modes.push_back(json{{"frequency_Hz", q.frequency_Hz},
+                         {"label", q.label},
+                         {"shape", json{{"heave_m", q.heave_m}, {"pitch_rad", q.pitch_rad}, {"wheels_m", q.wheels_m}}}});
+  }
+  out.summary["vehicle"] = vehicle_json(v);
+  out.summary["unit_stiffness_N_m"] = m.unit_stiffness_N_m;
+  out.summary["pad_stiffness_N_m"] = c.vehicle.pad_stiffness_N_m;
+  out.summary["modes"] = modes;
+  out.tables["modes"] = std::move(t);
+  return out;
+}
+
+StudyResult ride_limit_study(const VehicleConfig& c, const std::vector<double>& rms, const std::vector<double>& speeds,
+                             const terrain::CourseOptions& options, int threads, const StudyProgress& progress) {
+  check_speeds(speeds);
+  if (rms.empty()) throw InputError("--rms: give at least one roughness");
+  const VehicleModel v = vehicle::make_vehicle(c);
+  std::vector<terrain::Course> courses;
+  for (const double r : rms) {
+    terrain::CourseSpec spec;
+    spec.kind = terrain::CourseKind::rms;
+    spec.value_m = r;
+    spec.text = fmt::format("rms:{:.6g}in", r / 0.0254);
+    courses.push_back(terrain::make_course(spec, options));
+  }
+  const std::size_t runs = rms.size() * speeds.size();
+  std::vector<RideMetrics> rows(runs);
+  parallel_for(
+      runs, threads,
+      [&](std::size_t i) { rows[i] = ride_run(v, courses[i / speeds.size()], speeds[i % speeds.size()]); }, progress,
+      [&](std::size_t i) {
+        return fmt::format("{} at {}: {:.3g} W", courses[i / speeds.size()].spec.text,
+                           speed_text(speeds[i % speeds.size()]), rows[i].absorbed_power_W);
+      });
+  StudyResult out;
+  std::vector<std::string> cols = ride_columns();
+  cols.insert(cols.begin(), "rms_m");
+  Table t(cols);
+  Table lim({"rms_m", "rms_in", "ride_limiting_speed_m_s"});
+  json curve = json::array();
+  std::vector<double> sorted = speeds;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < rms.size(); ++k) {
+    std::vector<double> P(speeds.size());
+    for (std::size_t i = 0; i < speeds.size(); ++i) {
+      const RideMetrics& m = rows[k * speeds.size() + i];
+      std::vector<Cell> row = ride_cells(m);
+      row.insert(row.begin(), rms[k]);
+      t.add_row(std::move(row));
+    }
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      const auto it = std::find(speeds.begin(), speeds.end(), sorted[i]);
+      P[i] = rows[k * speeds.size() + static_cast<std::size_t>(it - speeds.begin())].absorbed_power_W;
+    }
+    const std::optional<double> vl = crossing(sorted, P, c.ride.absorbed_power_limit_W);
+    lim.add_row({rms[k], rms[k] / 0.0254, vl ? Cell{*vl} : Cell{std::string("")}});
+    curve.push_back(json{{"rms_m", rms[k]},
+                         {"course", courses[k].spec.text},
+                         {"ride_limiting_speed_m_s", vl ? json(*vl) : json(nullptr)}});
+  }
+  out.summary["vehicle"] = vehicle_json(v);
+  out.summary["absorbed_power_limit_W"] = c.ride.absorbed_power_limit_W;
+  out.summary["course_length_m"] = courses.front().length_m;
+  out.summary["seed"] = options.seed;
+  out.summary["ride_limit"] = curve;
+  out.summary["note"] = "ride_limiting_speed_m_s is null where the absorbed power stays below the limit over the speeds run";
+  out.tables["ride"] = std::move(t);
+  out.tables["ride_limit"] = std::move(lim);
+  return out;
+}
+
+StudyResult obstacle_study(const VehicleConfig& c, const std::vector<double>& heights,
+                           const std::vector<double>& speeds, int threads, const StudyProgress& progress) {
+  check_speeds(speeds);
+  if (heights.empty()) throw InputError("--heights: give at least one height");
+  const VehicleModel v = vehicle::make_vehicle(c);
+  // Each half-round after 2 m of run-up, with the vehicle's length and 1 s at 10 m/s of flat ground beyond.
+  std::vector<terrain::Course> courses;
+  for (const double h : heights) {
+    terrain::CourseSpec spec;
+    spec.kind = terrain::CourseKind::halfround;
+    spec.value_m = h;
+    spec.text = fmt::format("halfround:{:.6g}in", h / 0.0254);
+    if (!(h > 0.0 && h <= terrain::kMaxHalfroundHeight_m)) {
+      throw InputError(fmt::format("--heights = {}: every height must be > 0 and <= {}",
+                                   units::format_quantity(h, units::Dimension::length),
+                                   units::format_quantity(terrain::kMaxHalfroundHeight_m, units::Dimension::length)));
+    }
+    terrain::CourseOptions o;
+    o.run_up_m = 2.0;
+    o.length_m = 2.0 + 2.0 * h + 10.0;
+    courses.push_back(terrain::make_course(spec, o));
+  }
+  const std::size_t runs = heights.size() * speeds.size();
+  std::vector<RideMetrics> rows(runs);
+  parallel_for(
+      runs, threads,
+      [&](std::size_t i) { rows[i] = ride_run(v, courses[i / speeds.size()], speeds[i % speeds.size()]); }, progress,
+      [&](std::size_t i) {
+        return fmt::format("{} at {}: {:.3g} g", courses[i / speeds.size()].spec.text,
+                           speed_text(speeds[i % speeds.size()]), rows[i].accel_peak_m_s2 / kGravity_m_s2);
+      });
+  StudyResult out;
+  Table t({"height_m", "speed_m_s", "accel_peak_m_s2", "accel_peak_g", "pitch_rate_rms_rad_s", "stop_contacts",
+           "lift_off_fraction", "peak_pressure_max_Pa", "energy_balance_relative"});
+  json per = json::array();
+  std::vector<double> sorted = speeds;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < heights.size(); ++k) {
+    for (std::size_t i = 0; i < speeds.size(); ++i) {
+      const RideMetrics& m = rows[k * speeds.size() + i];
+      double pmax = 0;
+      for (const auto& s : m.stations) pmax = std::max(pmax, s.peak_main_pressure_Pa);
+      t.add_row({heights[k], m.speed_m_s, m.accel_peak_m_s2, m.accel_peak_m_s2 / kGravity_m_s2,
+                 m.pitch_rate_rms_rad_s, static_cast<double>(m.stop_contacts), m.lift_off_fraction, pmax,
+                 m.energy_balance_relative});
+    }
+    std::vector<double> peaks;
+    for (const double sp : sorted) {
+      const auto it = std::find(speeds.begin(), speeds.end(), sp);
+      peaks.push_back(rows[k * speeds.size() + static_cast<std::size_t>(it - speeds.begin())].accel_peak_m_s2);
+    }
+    const std::optional<double> vl = crossing(sorted, peaks, c.ride.shock_limit_m_s2);
+    per.push_back(json{{"height_m", heights[k]},
+                       {"course", courses[k].spec.text},
+                       {"shock_limiting_speed_m_s", vl ? json(*vl) : json(nullptr)},
+                       {"accel_peak_max_m_s2", *std::max_element(peaks.begin(), peaks.end())}});
+  }
+  out.summary["vehicle"] = vehicle_json(v);
+  out.summary["shock_limit_m_s2"] = c.ride.shock_limit_m_s2;
+  out.summary["obstacles"] = per;
+  out.summary["note"] = "shock_limiting_speed_m_s is null where the peak stays below the limit over the speeds run";
+  out.tables["obstacle"] = std::move(t);
+  return out;
+}
+
+StudyResult fire_study(const VehicleConfig& c, double duration) {
+  if (!(duration > 0.0 && duration <= 600.0)) {
+    throw InputError(fmt::format("--duration = {} s: must be > 0 and <= 600 s", duration));
+  }
+  const VehicleModel v = vehicle::make_vehicle(c);
+  vehicle::Excitation ex;
+  ex.firing = true;
+  vehicle::SimulationOptions o;
+  o.duration_s = duration;
+  o.keep_series = true;
+  const SimulationResult r = vehicle::simulate(v, ex, o);
+  StudyResult out;
+  std::vector<std::string> cols{"t_s", "recoil_force_N", "driver_acceleration_m_s2", "heave_m", "pitch_rad",
+                                "pitch_rate_rad_s"};
+  for (std::size_t j = 0; j < v.stations; ++j) {
+    cols.push_back(fmt::format("W_D_{}_m", j + 1));
+    cols.push_back(fmt::format("F_unit_{}_N", j + 1));
+    cols.push_back(fmt::format("p_m_{}_Pa", j + 1));
+  }
+  Table t(cols);
+  double peak_pitch = 0;
+  double peak_rate = 0;
+  double peak_acc = 0;
+  const double th0 = r.equilibrium[vehicle::kPitch];
+  for (std::size_t i = 0; i < r.t_s.size(); ++i) {
+    std::vector<Cell> row{r.t_s[i], vehicle::recoil_force_N(c.firing, r.t_s[i]), r.driver_acceleration_m_s2[i],
+                          r.heave_m[i], r.pitch_rad[i], r.pitch_rate_rad_s[i]};
+    for (std::size_t j = 0; j < v.stations; ++j) {
+      row.emplace_back(r.W_D_m[j][i]);
+      row.emplace_back(r.unit_force_N[j][i]);
+      row.emplace_back(r.main_pressure_Pa[j][i]);
+    }
+    t.add_row(std::move(row));
+    if (std::fabs(r.pitch_rad[i] - th0) > std::fabs(peak_pitch)) peak_pitch = r.pitch_rad[i] - th0;
+    if (std::fabs(r.pitch_rate_rad_s[i]) > std::fabs(peak_rate)) peak_rate = r.pitch_rate_rad_s[i];
+    peak_acc = std::max(peak_acc, std::fabs(r.driver_acceleration_m_s2[i]));
+  }
+  // Settling: the last time the pitch is outside 5 % of its peak.
+  std::optional<double> settle;
+  for (std::size_t i = r.t_s.size(); i-- > 0;) {
+    if (std::fabs(r.pitch_rad[i] - th0) > 0.05 * std::fabs(peak_pitch)) {
+      if (i + 1 < r.t_s.size()) settle = r.t_s[i + 1];
+      break;
+    }
+  }
+  json& s = out.summary;
+  s["vehicle"] = vehicle_json(v);
+  s["impulse_N_s"] = c.firing.impulse_N_s;
+  s["recoil_duration_s"] = c.firing.duration_s;
+  s["duration_s"] = duration;
+  s["pitch_peak_rad"] = peak_pitch;
+  s["pitch_peak_deg"] = peak_pitch * 180.0 / kPi;
+  s["pitch_rate_peak_rad_s"] = peak_rate;
+  s["driver_acceleration_peak_m_s2"] = peak_acc;
+  s["settling_time_s"] = settle ? json(*settle) : json(nullptr);
+  if (!settle) s["settling_note"] = "the pitch does not settle to 5 % of its peak within the duration";
+  json st = json::array();
+  for (const auto& q : r.stations) {
+    json j = station_json(q);
+    st.push_back(j);
+  }
+  s["stations"] = st;
+  s["energy_balance_relative"] = r.energy.relative_residual;
+  s["recoil_work_J"] = r.energy.recoil_work_J;
+  s["steps"] = r.steps;
+  out.tables["fire"] = std::move(t);
+  return out;
+}
+
+}  // namespace isusim
+
+namespace isusim {
+
+std::vector<double> parse_quantity_range(std::string_view text, units::Dimension dim, std::string_view option) {
+  const std::string name(option);
+  std::vector<std::string> parts;
+  const char sep = text.find(':') != std::string_view::npos ? ':' : ',';
+  std::string_view rest = text;
+  while (true) {
+    const auto k = rest.find(sep);
+    parts.emplace_back(rest.substr(0, k));
+    if (k == std::string_view::npos) break;
+    rest = rest.substr(k + 1);
+  }
+  std::vector<double> out;
+  if (sep == ':') {
+    if (parts.size() != 3) {
+      throw InputError(fmt::format("{} = \"{}\": a range is FROM:TO:COUNT (e.g. \"10km/h:60km/h:11\"), or give a "
+                                   "list A,B,C",
+                                   name, text));
+    }
+    const double a = units::parse_quantity(parts[0], dim, name);
+    const double b = units::parse_quantity(parts[1], dim, name);
+    const double n = units::parse_quantity(parts[2], units::Dimension::dimensionless, name + " (count)");
+    if (!(n >= 1 && n <= 10000 && n == std::floor(n))) {
+      throw InputError(fmt::format("{} = \"{}\": the count must be a whole number from 1 to 10000", name, text));
+    }
+    const auto count = static_cast<std::size_t>(n);
+    if (count == 1 && a != b) {
+      throw InputError(fmt::format("{} = \"{}\": a range of one value must start and end at it", name, text));
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      out.push_back(count == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(count - 1));
+    }
+  } else {
+    for (const auto& p : parts) out.push_back(units::parse_quantity(p, dim, name));
+  }
+  return out;
+}
+
+}  // namespace isusim

@@ -1,0 +1,321 @@
+#include "isusim/vehicle/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <optional>
+
+#include "isusim/core/error.h"
+#include "isusim/transient/integrator.h"
+
+namespace isusim::vehicle {
+namespace {
+
+constexpr long kMaxSteps = 50'000'000;
+constexpr std::size_t kMaxEventsPerStep = 8;
+// Per station after the unit's event functions: the jounce and rebound stops.
+constexpr std::size_t kStopRoots = 2;
+
+// The vehicle as CVODE sees it.
+class VehicleSystem final : public OdeSystem {
+ public:
+  VehicleSystem(const VehicleModel& v, const Excitation& ex)
+      : memories(v.isu() ? v.stations : 0),
+        v_(v),
+        ex_(ex),
+        roots_per_station_((v.isu() ? kUnitRootCount : 0) + kStopRoots) {}
+
+  std::size_t root_count() const { return roots_per_station_ * v_.stations; }
+  std::size_t roots_per_station() const { return roots_per_station_; }
+
+  void evaluate_at(double t, std::span<const double> y, VehicleEvaluation& e) {
+    ++evaluations;
+    evaluate(v_, ex_, t, y, memories, e);
+  }
+
+  void rhs(double t, std::span<const double> y, std::span<double> ydot) override {
+    evaluate_at(t, y, scratch_);
+    std::copy(scratch_.ydot.begin(), scratch_.ydot.end(), ydot.begin());
+  }
+
+  void roots(double /*t*/, std::span<const double> y, SolutionRate& rate, std::span<double> g) override {
+    const double s = std::sin(y[kPitch]);
+    for (std::size_t j = 0; j < v_.stations; ++j) {
+      const std::size_t base = j * roots_per_station_;
+      if (v_.isu()) {
+        const UnitState us = unpack_state(v_.unit, y.subspan(unit_index(v_, j), v_.unit_states));
+        const ValveInputs in = valve_inputs(v_.unit, us, memories[j]);
+        UnitRates along{};
+        if (unit_roots_need_rates(v_.unit, memories[j], in)) along = rates_of(rate.get(), j);
+        const auto r = unit_roots(v_.unit, memories[j], in, along);
+        std::copy(r.begin(), r.end(), g.begin() + static_cast<std::ptrdiff_t>(base));
+      }
+      const double W = y[wheel_index(j)] - (y[kHeave] + v_.config.vehicle.stations_m[j] * s);
+      g[base + roots_per_station_ - 2] = W - v_.full_jounce_m;
+      g[base + roots_per_station_ - 1] = -v_.full_rebound_m - W;
+    }
+  }
+
+  UnitRates rates_of(std::span<const double> ydot, std::size_t j) const {
+    const std::size_t k = unit_index(v_, j);
+    return UnitRates{ydot[k], ydot[k + 1], v_.unit_states == 3 ? ydot[k + 2] : 0.0};
+  }
+
+  std::vector<ValveMemory> memories;
+  long evaluations = 0;
+
+ private:
+  const VehicleModel& v_;
+  const Excitation& ex_;
+  std::size_t roots_per_station_;
+  VehicleEvaluation scratch_;
+};
+
+struct Powers {
+  std::array<double, 5> W{};  // ground, recoil, unit, pad, stop
+  std::vector<double> damper_W;  // per station, one unit
+  static Powers of(const VehicleModel& v, const VehicleEvaluation& e) {
+    const VehiclePowers p = vehicle_powers(v, e);
+    Powers out;
+    out.W = {p.ground_W, p.recoil_W, p.unit_dissipation_W, p.pad_dissipation_W, p.stop_dissipation_W};
+    out.damper_W.resize(v.stations);
+    for (std::size_t j = 0; j < v.stations; ++j) {
+      out.damper_W[j] = v.isu() ? e.stations[j].unit.powers.damper_W
+                                : v.linear_damping_N_s_m * e.stations[j].W_D_dot_m_s * e.stations[j].W_D_dot_m_s;
+    }
+    return out;
+  }
+};
+
+void check_finite(double t, std::span<const double> y) {
+  for (const double x : y) {
+    if (!std::isfinite(x)) throw NumericalError(fmt::format("vehicle: a non-finite state at t = {:.9g} s", t));
+  }
+}
+
+}  // namespace
+
+SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const SimulationOptions& options) {
+  if (!(options.duration_s > 0.0 && std::isfinite(options.duration_s))) {
+    throw InputError(fmt::format("duration = {} s: must be > 0", options.duration_s));
+  }
+  const Equilibrium eq = static_equilibrium(v, ex);
+  VehicleSystem sys(v, ex);
+  const std::size_t n = v.size;
+  const std::size_t N = v.stations;
+
+  IntegratorOptions io;
+  const SimulationParams& sp = v.config.unit.simulation;
+  io.relative_tolerance = sp.relative_tolerance;
+  const double a = sp.absolute_tolerance;
+  io.absolute_tolerances.assign(n, 0.0);
+  // Scales: positions 0.1 m, pitch 0.1 rad, rates 1 m/s and 1 rad/s, the units' own.
+  io.absolute_tolerances[kHeave] = 0.1 * a;
+  io.absolute_tolerances[kPitch] = 0.1 * a;
+  io.absolute_tolerances[kHeaveRate] = a;
+  io.absolute_tolerances[kPitchRate] = a;
+  const auto scales = state_scales(v.unit);
+  for (std::size_t j = 0; j < N; ++j) {
+    io.absolute_tolerances[wheel_index(j)] = 0.1 * a;
+    io.absolute_tolerances[wheel_rate_index(j)] = a;
+    for (std::size_t k = 0; k < v.unit_states; ++k) io.absolute_tolerances[unit_index(v, j) + k] = a * scales[k];
+  }
+  double max_step = options.max_step_s;
+  if (max_step <= 0.0) {
+    max_step = std::numeric_limits<double>::infinity();
+    if (ex.profile != nullptr && ex.speed_m_s > 0.0) max_step = 0.05 / ex.speed_m_s;
+    if (ex.firing) max_step = std::min(max_step, 0.1 * v.config.firing.duration_s);
+    if (!std::isfinite(max_step)) max_step = 0.01;
+  }
+  io.max_step_s = max_step;
+  io.root_count = sys.root_count();
+
+  std::vector<double> y = eq.y;
+  Integrator integ(sys, io, 0.0, y);
+
+  SimulationResult res;
+  res.equilibrium = eq.y;
+  const double rate_Hz = v.config.ride.sample_rate_Hz;
+  res.sample_dt_s = 1.0 / rate_Hz;
+  const auto samples = static_cast<std::size_t>(std::floor(options.duration_s * rate_Hz * (1.0 + 1e-12))) + 1;
+  res.t_s.reserve(samples);
+  res.stations.resize(N);
+  if (options.keep_series) {
+    for (auto* s : {&res.W_D_m, &res.unit_force_N, &res.pad_force_N, &res.main_pressure_Pa, &res.ground_m}) {
+      s->assign(N, {});
+    }
+  }
+  std::vector<long> lifted(N, 0);
+  for (std::size_t j = 0; j < N; ++j) {
+    StationSummary& s = res.stations[j];
+    s.position_m = v.config.vehicle.stations_m[j];
+    const double W0 = eq.y[wheel_index(j)] - (eq.y[kHeave] + s.position_m * std::sin(eq.y[kPitch]));
+    s.travel_min_m = s.travel_max_m = W0;
+  }
+  VehicleEvaluation e;
+  // Extremes of every full evaluation along the solution.
+  const auto look = [&](double t, const VehicleEvaluation& ev) {
+    for (std::size_t j = 0; j < N; ++j) {
+      const StationOutputs& o = ev.stations[j];
+      StationSummary& s = res.stations[j];
+      s.travel_min_m = std::min(s.travel_min_m, o.W_D_m);
+      s.travel_max_m = std::max(s.travel_max_m, o.W_D_m);
+      s.peak_unit_force_N = std::max(s.peak_unit_force_N, o.unit_force_N + o.stop_force_N);
+      if (v.isu()) {
+        s.peak_main_pressure_Pa = std::max(s.peak_main_pressure_Pa, o.unit.out.p_m_Pa);
+        if (o.unit.out.p_m_Pa < v.unit.vapour_pressure_Pa && !s.cavitation) {
+          s.cavitation = true;
+          s.cavitation_time_s = t;
+        }
+      }
+    }
+  };
+  std::size_t next = 0;
+  std::vector<double> ys(n);
+  const auto emit = [&](double t) {
+    while (next < samples && static_cast<double>(next) * res.sample_dt_s <= t) {
+      const double ts = std::min(static_cast<double>(next) * res.sample_dt_s, options.duration_s);
+      ++next;
+      if (ts == integ.time()) {
+        std::copy(integ.state().begin(), integ.state().end(), ys.begin());
+      } else {
+        integ.interpolate(ts, ys);
+      }
+      check_finite(ts, ys);
+      sys.evaluate_at(ts, ys, e);
+      look(ts, e);
+      res.t_s.push_back(ts);
+      res.driver_acceleration_m_s2.push_back(point_acceleration_m_s2(ys, e, v.config.vehicle.driver_position_m));
+      res.heave_m.push_back(ys[kHeave]);
+      res.pitch_rad.push_back(ys[kPitch]);
+      res.pitch_rate_rad_s.push_back(ys[kPitchRate]);
+      res.pitch_acceleration_rad_s2.push_back(e.pitch_acceleration_rad_s2);
+      res.heave_drift_max_m = std::max(res.heave_drift_max_m, std::fabs(ys[kHeave] - eq.y[kHeave]));
+      res.pitch_drift_max_rad = std::max(res.pitch_drift_max_rad, std::fabs(ys[kPitch] - eq.y[kPitch]));
+      for (std::size_t j = 0; j < N; ++j) {
+        const StationOutputs& o = e.stations[j];
+        if (o.pad_force_N <= 0.0) ++lifted[j];
+        if (options.keep_series) {
+          res.W_D_m[j].push_back(o.W_D_m);
+          res.unit_force_N[j].push_back(o.unit_force_N + o.stop_force_N);
+          res.pad_force_N[j].push_back(o.pad_force_N);
+          res.main_pressure_Pa[j].push_back(v.isu() ? o.unit.out.p_m_Pa : 0.0);
+          res.ground_m[j].push_back(o.ground_m);
+        }
+      }
+    }
+  };
+
+  // Energies: Simpson's rule between returns of the integrator (midpoint from the dense output).
+  std::array<double, 5> J{};
+  std::vector<double> damper_J(N, 0.0);
+  std::vector<double> ym(n);
+  VehicleEvaluation em;
+  sys.evaluate_at(0.0, y, e);
+  look(0.0, e);
+  const double stored_start = stored_energies(v, y, e).total();
+  Powers p_a = Powers::of(v, e);
+  double t_a = 0.0;
+  const auto integrate_to = [&](double b, const Powers& p_b) {
+    if (!(b > t_a)) return;
+    const double mid = 0.5 * (t_a + b);
+    integ.interpolate(mid, ym);
+    sys.evaluate_at(mid, ym, em);
+    const Powers p_m = Powers::of(v, em);
+    const double w = (b - t_a) / 6.0;
+    for (std::size_t i = 0; i < J.size(); ++i) J[i] += w * (p_a.W[i] + 4.0 * p_m.W[i] + p_b.W[i]);
+    for (std::size_t j = 0; j < N; ++j) damper_J[j] += w * (p_a.damper_W[j] + 4.0 * p_m.damper_W[j] + p_b.damper_W[j]);
+    t_a = b;
+    p_a = p_b;
+  };
+
+  emit(0.0);
+  const std::size_t per = sys.roots_per_station();
+  std::vector<double> rates(n);
+  while (true) {
+    const StepEnd end = integ.step(options.duration_s);
+    const double t = integ.time();
+    check_finite(t, integ.state());
+    if (integ.steps() > kMaxSteps) {
+      throw NumericalError(fmt::format("vehicle: more than {} steps by t = {:.9g} s", kMaxSteps, t));
+    }
+    emit(t);
+    std::copy(integ.state().begin(), integ.state().end(), ys.begin());
+    sys.evaluate_at(t, ys, e);
+    look(t, e);
+    integrate_to(t, Powers::of(v, e));
+    if (end == StepEnd::stop) break;
+    if (end != StepEnd::root) continue;
+    const std::span<const int> found = integ.roots_found();
+    bool restart = false;
+    for (std::size_t j = 0; j < N; ++j) {
+      const std::size_t base = j * per;
+      if (found[base + per - 2] != 0) {
+        ++res.stations[j].jounce_stop_contacts;
+        ++res.stations[j].stop_contacts;
+      }
+      if (found[base + per - 1] != 0) {
+        ++res.stations[j].rebound_stop_contacts;
+        ++res.stations[j].stop_contacts;
+      }
+      if (!v.isu()) continue;
+      std::optional<std::size_t> root;
+      for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
+        if (found[base + r] != 0) root = r;
+      }
+      if (!root) continue;
+      integ.interpolate_rate(t, rates);
+      const UnitRates along = sys.rates_of(rates, j);
+      for (std::size_t k = 0;; ++k) {
+        if (k >= kMaxEventsPerStep) {
+          throw NumericalError(fmt::format("vehicle: the valve of station {} changes mode more than {} times at "
+                                           "t = {:.9g} s (chattering)",
+                                           j, kMaxEventsPerStep, t));
+        }
+        const ValveTransition tr = valve_transition(v.unit, sys.memories[j], *root, e.stations[j].unit);
+        sys.memories[j] = tr.memory;
+        restart = restart || tr.changes_rates;
+        res.stations[j].valve_events += static_cast<long>(tr.event_count);
+        res.valve_events += static_cast<long>(tr.event_count);
+        sys.evaluate_at(t, ys, e);
+        const auto g = unit_roots(v.unit, sys.memories[j], valve_inputs(e.stations[j].unit), along);
+        root.reset();
+        for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
+          if (g[r] > 0.0) root = r;
+        }
+        if (!root) break;
+      }
+    }
+    if (restart) integ.restart(ys);
+  }
+
+  // Energies and the balance.
+  sys.evaluate_at(integ.time(), integ.state(), e);
+  const double stored_end = stored_energies(v, integ.state(), e).total();
+  EnergyBalance& b = res.energy;
+  b.ground_work_J = J[0];
+  b.recoil_work_J = J[1];
+  b.unit_dissipation_J = J[2];
+  b.pad_dissipation_J = J[3];
+  b.stop_dissipation_J = J[4];
+  b.stored_change_J = stored_end - stored_start;
+  const double work = b.ground_work_J + b.recoil_work_J;
+  const double dissipation = b.unit_dissipation_J + b.pad_dissipation_J + b.stop_dissipation_J;
+  b.residual_J = work - dissipation - b.stored_change_J;
+  const double scale = std::fabs(work) + std::fabs(dissipation) + std::fabs(b.stored_change_J);
+  b.relative_residual = scale > 0.0 ? std::fabs(b.residual_J) / scale : 0.0;
+  const double T = options.duration_s;
+  for (std::size_t j = 0; j < N; ++j) {
+    StationSummary& s = res.stations[j];
+    s.damper_energy_J = damper_J[j];
+    s.damper_mean_power_W = damper_J[j] / T;
+    s.lift_off_fraction = res.t_s.empty() ? 0.0 : static_cast<double>(lifted[j]) / static_cast<double>(res.t_s.size());
+  }
+  res.steps = integ.steps();
+  res.rhs_evaluations = sys.evaluations;
+  res.restarts = integ.restarts();
+  return res;
+}
+
+}  // namespace isusim::vehicle
