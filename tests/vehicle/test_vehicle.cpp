@@ -10,6 +10,7 @@
 #include "isusim/config/config.h"
 #include "isusim/core/conventions.h"
 #include "isusim/core/error.h"
+#include "isusim/studies/vehicle_study.h"
 #include "isusim/terrain/course.h"
 #include "isusim/vehicle/simulate.h"
 #include "isusim/vehicle/vehicle.h"
@@ -85,4 +86,62 @@ TEST(Vehicle, BadStationsNameTheKey) {
   EXPECT_NE(error_of([] { builtin({"vehicle.stations=1 m, nan m"}); }).find("vehicle.stations[1]"), std::string::npos);
   EXPECT_NE(error_of([] { builtin({"vehicle.stations=1 m, 1 m"}); }).find("vehicle.stations[1]"), std::string::npos);
   EXPECT_NE(error_of([] { builtin({"vehicle.stations=1 m, 30 m"}); }).find("vehicle.stations[1]"), std::string::npos);
+}
+
+namespace {
+
+// Work done on the vehicle equals dissipation plus the change of stored energy.
+void expect_balanced(const SimulationResult& r, const std::string& what) {
+  EXPECT_LT(r.energy.relative_residual, 1e-4) << what << ": residual " << r.energy.residual_J << " J of ground work "
+                                               << r.energy.ground_work_J << " J, recoil " << r.energy.recoil_work_J;
+  EXPECT_GT(r.energy.unit_dissipation_J, 0.0) << what;
+}
+
+}  // namespace
+
+TEST(Vehicle, EnergyBalancesOnARoughCourse) {
+  const VehicleModel v = make_vehicle(builtin());
+  terrain::CourseOptions o;
+  o.length_m = 40.0;
+  const terrain::Course course = terrain::make_course("iso8608:E", o);
+  SimulationResult r;
+  const RideMetrics m = ride_run(v, course, 10.0, &r);
+  expect_balanced(r, "iso8608:E at 10 m/s");
+  EXPECT_GT(r.valve_events, 0);  // the valves work
+  EXPECT_GT(m.absorbed_power_W, 0.0);
+}
+
+TEST(Vehicle, HalfRoundHitsTheStopsCountedAndBalanced) {
+  const VehicleModel v = make_vehicle(builtin());
+  terrain::CourseOptions o;
+  o.length_m = 16.0;
+  o.run_up_m = 2.0;
+  const terrain::Course course = terrain::make_course("halfround:14in", o);
+  SimulationResult r;
+  const RideMetrics m = ride_run(v, course, 8.0, &r);
+  expect_balanced(r, "halfround:14in at 8 m/s");
+  // 0.356 m of obstacle against 0.363 m of jounce from SP: the front wheel meets its jounce stop.
+  EXPECT_GT(r.stations.front().jounce_stop_contacts, 0);
+  EXPECT_GT(r.stations.front().travel_max_m, v.full_jounce_m);
+  EXPECT_GT(m.accel_peak_m_s2, 0.0);
+}
+
+TEST(Vehicle, RecoilBalancedAndPitchesTheNoseUp) {
+  const VehicleModel v = make_vehicle(builtin());
+  Excitation ex;
+  ex.firing = true;
+  SimulationOptions o;
+  o.duration_s = 2.0;
+  const SimulationResult r = simulate(v, ex, o);
+  expect_balanced(r, "firing");
+  // A backward force 1.2 m above the CG turns the nose up first.
+  double first = 0;
+  for (const double th : r.pitch_rad) {
+    if (std::fabs(th) > 1e-4) {
+      first = th;
+      break;
+    }
+  }
+  EXPECT_GT(first, 0.0);
+  EXPECT_GT(r.energy.recoil_work_J, 0.0);
 }
