@@ -69,7 +69,11 @@ if(ISUSIM_BUILD_TESTS)
   add_test(NAME python_terrain_ride
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_SOURCE_DIR}/tests/python/test_terrain_ride.py)
-  set_tests_properties(python_bindings python_paper_smoke python_design python_cli_files python_terrain_ride PROPERTIES
+  # The vehicle's modes against an independent linear system, threads, bad input.
+  add_test(NAME python_vehicle
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_vehicle_cli.py)
+  set_tests_properties(python_bindings python_paper_smoke python_design python_cli_files python_terrain_ride python_vehicle PROPERTIES
                        ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python" TIMEOUT 300)
   # The examples of README.md and python/README.md, run as written (tests/docs/test_readme.py).
   add_test(NAME docs_examples

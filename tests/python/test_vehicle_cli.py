@@ -1,0 +1,97 @@
+"""The vehicle through the command line, against independent references.
+
+- Modes: the linear system built here independently (the unit's stiffness at
+  SP from `isusim static`, the pads, the masses; numpy.linalg.eigh of the
+  mass-normalised stiffness) against `isusim ride --modes` within 0.1 %.
+- Threads: `isusim ride` on one and on two threads writes the same ride.csv.
+- Bad input: exit 2, the message names the key, option or row, no ride.csv.
+"""
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+BINARY = os.environ.get("ISUSIM_BINARY", "isusim")
+G = 9.80665
+
+
+def run(*args, cwd=None):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_modes_match_an_independent_linear_system(tmp_path):
+    st = run("static", "--json", "-o", str(tmp_path / "static"))
+    assert st.returncode == 0, st.stderr
+    k_u = json.loads(st.stdout)["stiffness_at_sp_N_m"]
+    res = run("ride", "--modes", "--json", "-o", str(tmp_path / "modes"))
+    assert res.returncode == 0, res.stderr
+    got = json.loads(res.stdout)
+    # Built-in vehicle: 6 stations, 2 sides, M = 12 x 29.4 kN / g, I = 98183 kg m^2 x M / 25 t.
+    x = np.array([1.95, 1.17, 0.39, -0.39, -1.17, -1.95])
+    s, m_u, k_p = 2, 250.0, 2e6
+    M = 12 * 29.4e3 / G
+    I = 98183.0 * M / 25000.0
+    n = 2 + len(x)
+    K = np.zeros((n, n))
+    for j, xj in enumerate(x):
+        # a unit between the hull point z + x theta and the wheel, a pad between the wheel and the ground
+        b = np.zeros(n)
+        b[0], b[1], b[2 + j] = -1.0, -xj, 1.0
+        K += s * k_u * np.outer(b, b)
+        K[2 + j, 2 + j] += s * k_p
+    mass = np.array([M, I] + [s * m_u] * len(x))
+    A = K / np.sqrt(np.outer(mass, mass))
+    f_ref = np.sqrt(np.linalg.eigvalsh(A)) / (2 * np.pi)
+    f = np.array([m["frequency_Hz"] for m in got["modes"]])
+    print("modes (Hz):", f, "reference:", f_ref)
+    assert np.all(np.diff(f) >= 0)
+    np.testing.assert_allclose(f, np.sort(f_ref), rtol=1e-3)
+    labels = [m["label"] for m in got["modes"]]
+    assert labels[:2] == ["pitch", "heave"] and set(labels[2:]) == {"wheel hop"}
+
+
+def test_threads_give_identical_results(tmp_path):
+    outs = []
+    for threads in ("1", "2"):
+        d = tmp_path / f"t{threads}"
+        r = run("ride", "iso8608:E", "--length", "25m", "--speeds", "15km/h,30km/h", "--threads", threads,
+                "--quiet", "-o", str(d))
+        assert r.returncode == 0, r.stderr
+        outs.append((d / "ride.csv").read_text())
+        summary = json.loads((d / "ride.json").read_text())
+        assert "ride_limiting_speed_m_s" in summary
+    assert outs[0] == outs[1]
+
+
+@pytest.mark.parametrize(
+    "args, named",
+    [
+        (["ride", "iso8608:D", "--length", "20m", "--speeds", "0km/h,10km/h"], "--speeds"),
+        (["ride", "iso8608:D", "--length", "20m", "--speeds", "-5km/h"], "--speeds"),
+        (["ride", "nosuch:3", "--length", "20m"], "COURSE"),
+        (["ride", "iso8608:D", "--length", "20m", "--set", "vehicle.stations=\"\""], "vehicle.stations"),
+        (["ride", "iso8608:D", "--length", "20m", "--set", "vehicle.stations=1 m, nan m"], "vehicle.stations[1]"),
+        (["ride", "iso8608:D", "--length", "20m", "--set", "vehicle.sprung_mass=36"], "vehicle.sprung_mass"),
+        (["obstacle", "--heights", "0in,4in", "--speeds", "10km/h"], "--heights"),
+    ],
+)
+def test_bad_input_exits_2_naming_it(tmp_path, args, named):
+    r = run(*args, "-o", str(tmp_path / "out"))
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert named in r.stderr
+    assert not (tmp_path / "out" / "ride.csv").exists()
+
+
+@pytest.mark.parametrize(
+    "text, row",
+    [("x_m,z_m\n0,0\n0.05,nan\n0.1,0\n", "bad.csv:3 (row 2)"), ("x_m,z_m\n0,0\n0.05,0.01\n3,0\n", "bad.csv:4 (row 3)")],
+)
+def test_bad_profile_file_exits_2_naming_the_row(tmp_path, text, row):
+    p = tmp_path / "bad.csv"
+    p.write_text(text)
+    r = run("ride", f"file:{p}", "--speeds", "10km/h", "-o", str(tmp_path / "out"))
+    assert r.returncode == 2, r.stderr
+    assert row in r.stderr, r.stderr
