@@ -75,6 +75,11 @@ __all__ = [
     "stiffening_finding",
     "bode_figure",
     "force_velocity_figure",
+    "ride",
+    "vehicle_modes",
+    "ride_limit",
+    "obstacle",
+    "fire",
 ]
 
 __version__ = "0.1.0"
@@ -527,6 +532,8 @@ from .ride import (  # noqa: E402  (after Result, which ride.terrain() returns)
     weighted_acceleration,
     weighted_rms,
     weighting_response,
+)
+
 # Design by target (docs/design.md): optimize, tolerance, fit with the study dicts.
 from . import design  # noqa: E402
 from .design import bench_loops, fit, optimize, tolerance  # noqa: E402
@@ -540,3 +547,6 @@ from .transient import (  # noqa: E402
     stiffening_finding,
     transient,
 )
+
+# The tracked vehicle on its units (docs/model.md §14): ride, modes, ride limit, obstacles, firing.
+from .vehicle import fire, obstacle, ride, ride_limit, vehicle_modes  # noqa: E402

@@ -24,6 +24,12 @@ def main(argv=None) -> int:
     mo = sub.add_parser("motions", help="write the bump and the seeded random-road motion CSVs (t_s,W_D_m) into DIR")
     mo.add_argument("--out", default="examples/motions", help="output folder (default: examples/motions)")
     mo.add_argument("--seed", type=int, default=14, help="seed of the random road (default: 14)")
+    rd = sub.add_parser("ride", help="the vehicle's ride studies (docs/model.md §14) -> DIR/report.html")
+    rd.add_argument("--out", default="ride-out", help="output folder (default: ride-out)")
+    rd.add_argument("-c", "--config", action="append", default=[], help="TOML file(s) merged over the built-in configuration")
+    rd.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override one key (repeatable)")
+    rd.add_argument("--threads", type=int, default=None, help="threads of the runs (default: all cores)")
+    rd.add_argument("--quick", action="store_true", help="short courses and few runs (a smoke test of the report)")
     args = parser.parse_args(argv)
     if args.command == "plot":
         return _plot(args.dir)
@@ -43,6 +49,14 @@ def main(argv=None) -> int:
             if not sep:
                 raise isusim.InputError(f"--set {assignment}: expected key=value, e.g. damper.orifice_diameter=\"4.5 mm\"")
             cfg.set(key.strip(), value.strip().strip("\"'"))
+        if args.command == "ride":
+            from isusim import vehicle
+
+            out = vehicle.run_report(args.out, cfg, quick=args.quick, threads=args.threads)
+            for f in out["findings"]:
+                print(f"finding: {'shown' if f.shown else 'NOT shown'}: {f.statement}")
+            print(f"ride: {out['elapsed_s']:.2f} s; report: {out['report']}")
+            return 0
         out = paper.run(args.out, cfg, threads=args.threads)
     except isusim.InputError as e:
         print(f"isusim: error: {e}", file=sys.stderr)

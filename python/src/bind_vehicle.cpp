@@ -9,13 +9,17 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <thread>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "convert.h"
 #include "isusim/ride/ride_metrics.h"
+#include "isusim/config/config.h"
 #include "isusim/studies/terrain.h"
+#include "isusim/studies/vehicle_study.h"
 #include "isusim/terrain/course.h"
 #include "isusim/terrain/profile.h"
 
@@ -55,9 +59,102 @@ std::uint64_t seed_of(const py::int_& seed) {
   return seed.cast<std::uint64_t>();
 }
 
+// Values given as "FROM:TO:COUNT" / "A,B" text or as a list of quantities.
+std::vector<double> values_of(const std::variant<std::string, std::vector<Quantity>>& v, Dimension dim,
+                              const std::string& name) {
+  if (const auto* text = std::get_if<std::string>(&v)) return isusim::parse_quantity_range(*text, dim, name);
+  std::vector<double> out;
+  for (const Quantity& q : std::get<std::vector<Quantity>>(v)) out.push_back(to_si(q, dim, name));
+  return out;
+}
+
+int threads_of(std::optional<int> threads) {
+  const int n = threads ? *threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  check_count(n, 1, 1024, "threads");
+  return n;
+}
+
 }  // namespace
 
 void bind_vehicle(py::module_& m) {
+  using Values = std::variant<std::string, std::vector<Quantity>>;
+  using isusim::config::Config;
+  m.def("ride",
+        [](const Config& c, const std::string& course, const Values& speeds, std::optional<Quantity> length,
+           const py::int_& seed, std::optional<int> threads, std::optional<Quantity> record) {
+          const isusim::VehicleConfig vc = c.resolve_vehicle();
+          terrain::CourseOptions o;
+          o.names = {"length", "seed", "spacing", "run_up", "detrend_length", "max_gap"};
+          const terrain::CourseSpec spec = terrain::parse_course(course, "ride(course)");
+          if (length) o.length_m = to_si(*length, Dimension::length, "length");
+          else if (spec.kind != terrain::CourseKind::file) o.length_m = 500.0;
+          o.seed = seed_of(seed);
+          const std::vector<double> v = values_of(speeds, Dimension::velocity, "speeds");
+          std::optional<double> rec;
+          if (record) rec = to_si(*record, Dimension::velocity, "record");
+          const int n = threads_of(threads);
+          StudyResult r;
+          {
+            py::gil_scoped_release release;
+            r = isusim::ride_study(vc, terrain::make_course(spec, o), v, n, rec);
+          }
+          return result_to_python(r);
+        },
+        py::arg("config"), py::arg("course"), py::arg("speeds"), py::arg("length") = py::none(), py::arg("seed") = 1,
+        py::arg("threads") = py::none(), py::arg("record") = py::none());
+  m.def("vehicle_modes",
+        [](const Config& c) {
+          const isusim::VehicleConfig vc = c.resolve_vehicle();
+          return result_to_python(isusim::modes_study(vc));
+        },
+        py::arg("config"));
+  m.def("ride_limit",
+        [](const Config& c, const Values& rms, const Values& speeds, const Quantity& length, const py::int_& seed,
+           std::optional<int> threads) {
+          const isusim::VehicleConfig vc = c.resolve_vehicle();
+          terrain::CourseOptions o;
+          o.names = {"length", "seed", "spacing", "run_up", "detrend_length", "max_gap"};
+          o.length_m = to_si(length, Dimension::length, "length");
+          o.seed = seed_of(seed);
+          const std::vector<double> r_m = values_of(rms, Dimension::length, "rms");
+          const std::vector<double> v = values_of(speeds, Dimension::velocity, "speeds");
+          const int n = threads_of(threads);
+          StudyResult r;
+          {
+            py::gil_scoped_release release;
+            r = isusim::ride_limit_study(vc, r_m, v, o, n);
+          }
+          return result_to_python(r);
+        },
+        py::arg("config"), py::arg("rms"), py::arg("speeds"), py::arg("length") = 500.0, py::arg("seed") = 1,
+        py::arg("threads") = py::none());
+  m.def("obstacle",
+        [](const Config& c, const Values& heights, const Values& speeds, std::optional<int> threads) {
+          const isusim::VehicleConfig vc = c.resolve_vehicle();
+          const std::vector<double> h = values_of(heights, Dimension::length, "heights");
+          const std::vector<double> v = values_of(speeds, Dimension::velocity, "speeds");
+          const int n = threads_of(threads);
+          StudyResult r;
+          {
+            py::gil_scoped_release release;
+            r = isusim::obstacle_study(vc, h, v, n);
+          }
+          return result_to_python(r);
+        },
+        py::arg("config"), py::arg("heights"), py::arg("speeds"), py::arg("threads") = py::none());
+  m.def("fire",
+        [](const Config& c, const Quantity& duration) {
+          const isusim::VehicleConfig vc = c.resolve_vehicle();
+          const double T = to_si(duration, Dimension::time, "duration");
+          StudyResult r;
+          {
+            py::gil_scoped_release release;
+            r = isusim::fire_study(vc, T);
+          }
+          return result_to_python(r);
+        },
+        py::arg("config"), py::arg("duration") = 4.0);
+
   m.def("terrain",
         [](const std::string& course, std::optional<Quantity> length, const py::int_& seed, const Quantity& spacing,
            const Quantity& run_up, const Quantity& detrend_length, const Quantity& max_gap) {

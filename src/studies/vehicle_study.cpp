@@ -151,7 +151,7 @@ std::string speed_text(double v) { return fmt::format("{:.4g} km/h", v * 3.6); }
 std::optional<double> crossing(const std::vector<double>& x, const std::vector<double>& y, double limit) {
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (y[i] >= limit) {
-      if (i == 0) return x[0];
+      if (i == 0) return std::nullopt;  // already at the limit at the first point: below the range
       const double f = (limit - y[i - 1]) / (y[i] - y[i - 1]);
       return x[i - 1] + f * (x[i] - x[i - 1]);
     }
@@ -226,8 +226,12 @@ StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, co
   s["absorbed_power_limit_W"] = limit;
   if (v_limit) {
     s["ride_limiting_speed_m_s"] = *v_limit;
-    s["ride_limiting_note"] = Ps.front() >= limit ? "the absorbed power reaches the limit at the lowest speed run"
-                                                  : "interpolated where the absorbed power crosses the limit";
+    s["ride_limiting_note"] = "interpolated where the absorbed power crosses the limit";
+  } else if (Ps.front() >= limit) {
+    s["ride_limiting_speed_m_s"] = nullptr;
+    s["ride_limiting_note"] = fmt::format("the absorbed power is at or above {:.3g} W already at the lowest speed run "
+                                          "({}): the ride-limiting speed is below the speeds run",
+                                          limit, speed_text(xs.front()));
   } else {
     s["ride_limiting_speed_m_s"] = nullptr;
     s["ride_limiting_note"] = fmt::format("the absorbed power stays below {:.3g} W over the speeds run (up to {})",
@@ -317,7 +321,7 @@ StudyResult ride_limit_study(const VehicleConfig& c, const std::vector<double>& 
   std::vector<std::string> cols = ride_columns();
   cols.insert(cols.begin(), "rms_m");
   Table t(cols);
-  Table lim({"rms_m", "rms_in", "ride_limiting_speed_m_s"});
+  Table lim({"rms_m", "rms_in", "ride_limiting_speed_m_s", "ride_limit_note"});
   json curve = json::array();
   std::vector<double> sorted = speeds;
   std::sort(sorted.begin(), sorted.end());
@@ -334,17 +338,21 @@ StudyResult ride_limit_study(const VehicleConfig& c, const std::vector<double>& 
       P[i] = rows[k * speeds.size() + static_cast<std::size_t>(it - speeds.begin())].absorbed_power_W;
     }
     const std::optional<double> vl = crossing(sorted, P, c.ride.absorbed_power_limit_W);
-    lim.add_row({rms[k], rms[k] / 0.0254, vl ? Cell{*vl} : Cell{std::string("")}});
+    const std::string note = vl ? "crossed" : P.front() >= c.ride.absorbed_power_limit_W ? "below the speeds run"
+                                                                                         : "above the speeds run";
+    lim.add_row({rms[k], rms[k] / 0.0254, vl ? Cell{*vl} : Cell{std::string("")}, note});
     curve.push_back(json{{"rms_m", rms[k]},
                          {"course", courses[k].spec.text},
-                         {"ride_limiting_speed_m_s", vl ? json(*vl) : json(nullptr)}});
+                         {"ride_limiting_speed_m_s", vl ? json(*vl) : json(nullptr)},
+                         {"ride_limit_note", note}});
   }
   out.summary["vehicle"] = vehicle_json(v);
   out.summary["absorbed_power_limit_W"] = c.ride.absorbed_power_limit_W;
   out.summary["course_length_m"] = courses.front().length_m;
   out.summary["seed"] = options.seed;
   out.summary["ride_limit"] = curve;
-  out.summary["note"] = "ride_limiting_speed_m_s is null where the absorbed power stays below the limit over the speeds run";
+  out.summary["note"] = "ride_limiting_speed_m_s is null where the absorbed power does not cross the limit within the "
+                        "speeds run (ride_limit_note: below or above the speeds run)";
   out.tables["ride"] = std::move(t);
   out.tables["ride_limit"] = std::move(lim);
   return out;
@@ -410,7 +418,8 @@ StudyResult obstacle_study(const VehicleConfig& c, const std::vector<double>& he
   out.summary["vehicle"] = vehicle_json(v);
   out.summary["shock_limit_m_s2"] = c.ride.shock_limit_m_s2;
   out.summary["obstacles"] = per;
-  out.summary["note"] = "shock_limiting_speed_m_s is null where the peak stays below the limit over the speeds run";
+  out.summary["note"] = "shock_limiting_speed_m_s is null where the peak does not cross the limit within the speeds run "
+                        "(at or above it already at the lowest speed, or below it at the highest)";
   out.tables["obstacle"] = std::move(t);
   return out;
 }

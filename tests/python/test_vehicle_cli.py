@@ -95,3 +95,24 @@ def test_bad_profile_file_exits_2_naming_the_row(tmp_path, text, row):
     r = run("ride", f"file:{p}", "--speeds", "10km/h", "-o", str(tmp_path / "out"))
     assert r.returncode == 2, r.stderr
     assert row in r.stderr, r.stderr
+
+
+def test_python_studies_and_the_ride_report(tmp_path):
+    import isusim
+    from isusim import vehicle
+
+    r = isusim.ride(course="iso8608:D", speeds=[5.0, "30 km/h"], length="10 m")
+    assert r["ride"]["absorbed_power_W"].shape == (2,)
+    assert np.all(r["ride"]["absorbed_power_W"] > 0)
+    assert "ride_limiting_speed_m_s" in r.summary
+    m = isusim.vehicle_modes()
+    assert [x["label"] for x in m.summary["modes"]][:2] == ["pitch", "heave"]
+    with pytest.raises(isusim.InputError, match="speeds"):
+        isusim.ride(course="iso8608:D", speeds=[0.0], length="10 m")
+    out = vehicle.run_report(str(tmp_path / "ride"), quick=True, threads=2)
+    assert os.path.exists(out["report"])
+    assert len(out["findings"]) == 3
+    page = open(out["report"], encoding="utf-8").read()
+    for fig in ("ride_limit.png", "absorbed_power.png", "obstacle.png", "fire.png"):
+        assert fig in page and (tmp_path / "ride" / fig).exists()
+    print("ride report (quick):", out["elapsed_s"], "s;", [(f.statement, f.shown) for f in out["findings"]])
