@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-pandas
   python3-scipy
+  python3-distributed
   clang-14 libclang-rt-14-dev
 )
 if [ "${1:-}" = "--web" ]; then

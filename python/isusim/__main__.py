@@ -1,7 +1,9 @@
 """Command line of the Python package: ``python3 -m isusim paper --out DIR`` (the
 paper's studies), ``python3 -m isusim plot DIR`` (the figures of a run of
-``isusim``; what ``isusim ... --plot`` runs) and ``python3 -m isusim motions
---out DIR`` (the bump and random-road motion files, python/isusim/road.py)."""
+``isusim``; what ``isusim ... --plot`` runs), ``python3 -m isusim motions
+--out DIR`` (the bump and random-road motion files, python/isusim/road.py) and
+``python3 -m isusim sweep|tolerance ... --scheduler tcp://HOST:8786|local:N``
+(``isusim sweep`` and ``isusim tolerance`` on a Dask cluster, docs/distributed.md)."""
 
 from __future__ import annotations
 
@@ -30,9 +32,18 @@ def main(argv=None) -> int:
     rd.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override one key (repeatable)")
     rd.add_argument("--threads", type=int, default=None, help="threads of the runs (default: all cores)")
     rd.add_argument("--quick", action="store_true", help="short courses and few runs (a smoke test of the report)")
+    from isusim import distributed
+
+    distributed.add_sweep_parser(sub)
+    distributed.add_tolerance_parser(sub)
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     if args.command == "plot":
         return _plot(args.dir)
+    if args.command == "sweep":
+        return distributed.run_sweep_command(args, argv)
+    if args.command == "tolerance":
+        return distributed.run_tolerance_command(args, argv)
     if args.command == "motions":
         from isusim import road
 

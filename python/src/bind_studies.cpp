@@ -19,6 +19,18 @@ using isusim::config::Config;
 
 namespace {
 constexpr const char* kVary = "sweep(vary=...)";
+
+// A sweep checked once and computed by chunks.
+struct SweepSpec {
+  Config base;
+  std::vector<isusim::SweepAxis> axes;
+};
+
+std::vector<isusim::SweepAxis> parse_axes(const std::vector<std::string>& options, const std::string& origin) {
+  std::vector<isusim::SweepAxis> axes;
+  for (const auto& o : options) axes.push_back(isusim::parse_sweep_axis(o, origin));
+  return axes;
+}
 }  // namespace
 
 void bind_studies(py::module_& m) {
@@ -87,8 +99,7 @@ void bind_studies(py::module_& m) {
   m.def("sweep", [](const Config& c, const std::vector<std::string>& options, std::optional<int> threads) {
           const int n_threads = threads ? *threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
           check_count(n_threads, 1, 1024, "threads");
-          std::vector<isusim::SweepAxis> axes;
-          for (const auto& o : options) axes.push_back(isusim::parse_sweep_axis(o, kVary));
+          const std::vector<isusim::SweepAxis> axes = parse_axes(options, kVary);
           if (axes.empty()) throw InputError(fmt::format("{}: give at least one key to vary", kVary));
           const Config base = c;
           base.resolve();  // the base itself must be valid
@@ -111,6 +122,52 @@ void bind_studies(py::module_& m) {
         },
         py::arg("config"), py::arg("vary"), py::arg("threads") = py::none(),
         "`vary`: one \"KEY=FROM:TO:COUNT\" or \"KEY=V1,V2,...\" per axis (the last varies fastest).");
+
+  // The distributed sweep (isusim.distributed): a study checked once, as
+  // `isusim sweep` checks it, then computed chunk by chunk (in the workers),
+  // each chunk's rows as the lines of sweep.csv.
+  py::class_<SweepSpec>(m, "_SweepSpec")
+      .def(py::init([](const Config& c, const std::vector<std::string>& options, const std::string& origin) {
+             SweepSpec s{c, parse_axes(options, origin)};
+             s.base.resolve();  // the base itself must be valid
+             isusim::check_sweep_axes(s.base, s.axes);
+             const std::size_t total = isusim::sweep_case_count(s.axes);
+             if (total > 10000000) {
+               throw InputError(fmt::format("{}: {} cases is more than the 10000000 allowed", origin, total));
+             }
+             return s;
+           }),
+           py::arg("config"), py::arg("vary"), py::arg("origin"))
+      .def_property_readonly("cases", [](const SweepSpec& s) { return isusim::sweep_case_count(s.axes); })
+      .def_property_readonly("header",
+                             [](const SweepSpec& s) {
+                               const std::vector<std::string> columns = isusim::sweep_columns(s.axes);
+                               std::string header;
+                               for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+                               return header;
+                             },
+                             "The first line of sweep.csv (no newline).")
+      .def_property_readonly("axes",
+                             [](const SweepSpec& s) {
+                               py::list out;
+                               for (const auto& a : s.axes) out.append(py::make_tuple(a.key, a.values));
+                               return out;
+                             },
+                             "[(key, [values as text])], the last varying fastest.")
+      .def("chunk",
+           [](const SweepSpec& s, std::size_t first, std::size_t count) {
+             isusim::SweepChunk chunk;
+             {
+               py::gil_scoped_release release;
+               chunk = isusim::sweep_chunk(s.base, s.axes, first, count);
+             }
+             py::list failures;
+             for (const auto& f : chunk.failures) failures.append(py::make_tuple(f.index, f.reason));
+             return py::make_tuple(py::bytes(chunk.csv), chunk.ok, chunk.failed, failures);
+           },
+           py::arg("first"), py::arg("count"),
+           "The cases [first, first + count) as the lines of sweep.csv: "
+           "(bytes, ok, failed, [(case, reason) of the first failures]).");
 
   m.def("gas", [](const Config& c, std::optional<Quantity> pressure, std::optional<Quantity> temperature,
                   std::optional<Quantity> compress, const std::string& process) {
