@@ -164,8 +164,8 @@ constexpr std::array kKeys{
           "1 kg to 5 t; a value in t given as a bare number (kg) falls outside"},
   KeySpec{"vehicle.pad_stiffness", Dimension::stiffness, "2 MN/m", 1e4, 1e9, true, true, "", "", "", Source::assumed, "vertical stiffness of the road wheel's rubber tyre and the track pad to the ground, per wheel",
           "10 kN/m (a soft tyre) to 1 GN/m (steel on steel)"},
-  KeySpec{"vehicle.pad_damping", Dimension::damping, "4.5 kN s/m", 0, 1e7, true, true, "", "", "", Source::assumed, "viscous damping of the tyre and pad, per wheel (10 % of critical with the unsprung mass)",
-          "0 to 10 MN s/m"},
+  KeySpec{"vehicle.pad_damping", Dimension::damping, "4.5 kN s/m", 0, 1e6, true, true, "", "", "", Source::assumed, "viscous damping of the tyre and pad, per wheel (10 % of critical with the unsprung mass)",
+          "0 to 1 MN s/m"},
   KeySpec{"vehicle.contact_length", Dimension::length, "0.25 m", 0, 5, true, true, "", "", "", Source::assumed, "length of ground the wheel sees through the track: the profile is averaged over it, centred on the wheel",
           "0 (a point contact) to 5 m"},
   KeySpec{"vehicle.driver_position", Dimension::length, "1.5 m", -20, 20, true, true, "", "", "", Source::assumed, "driver seat from the CG, positive forward, where the ride metrics are taken",
@@ -173,20 +173,20 @@ constexpr std::array kKeys{
   KeySpec{"vehicle.unit_model", Dimension::choice, "isu", 0, 0, true, true, "isu|linear", "", "", Source::specification, "what sits between hull and wheel: the time-domain unit, or a linear spring and viscous damper (the check of the chain against the frequency domain)"},
   KeySpec{"vehicle.linear_stiffness", Dimension::stiffness, "", 1e3, 1e9, true, true, "", "", "the unit's static stiffness dF_w/dW_D at SP", Source::assumed, "stiffness of the linear unit about the static load",
           "1 kN/m to 1 GN/m", "vehicle.unit_model=linear"},
-  KeySpec{"vehicle.linear_damping", Dimension::damping, "10 kN s/m", 0, 1e7, true, true, "", "", "", Source::assumed, "viscous damping of the linear unit",
-          "0 to 10 MN s/m", "vehicle.unit_model=linear"},
+  KeySpec{"vehicle.linear_damping", Dimension::damping, "10 kN s/m", 0, 1e6, true, true, "", "", "", Source::assumed, "viscous damping of the linear unit",
+          "0 to 1 MN s/m", "vehicle.unit_model=linear"},
   // stops: the elastomer end stops beyond the travel (docs/model.md §14)
-  KeySpec{"stops.stiffness", Dimension::stiffness, "2 MN/m", 1e4, 1e10, true, true, "", "", "", Source::assumed, "secant stiffness of the elastomer end stop at the reference deflection",
-          "10 kN/m to 10 GN/m"},
+  KeySpec{"stops.stiffness", Dimension::stiffness, "2 MN/m", 1e4, 1e9, true, true, "", "", "", Source::assumed, "secant stiffness of the elastomer end stop at the reference deflection",
+          "10 kN/m to 1 GN/m"},
   KeySpec{"stops.exponent", Dimension::dimensionless, "2", 1, 5, true, true, "", "", "", Source::assumed, "progressive exponent n of the stop: F = k d_r (d / d_r)^n",
           "1 (linear) to 5 (very progressive)"},
   KeySpec{"stops.reference_deflection", Dimension::length, "20 mm", 1e-4, 0.2, true, true, "", "", "", Source::assumed, "deflection d_r at which the stop has its stated stiffness; also where its damping reaches full value",
           "0.1 mm to 200 mm"},
-  KeySpec{"stops.damping", Dimension::damping, "20 kN s/m", 0, 1e8, true, true, "", "", "", Source::assumed, "damping of the stop at full contact (scaled by min(1, d / d_r) so that the force is continuous)",
-          "0 to 100 MN s/m"},
+  KeySpec{"stops.damping", Dimension::damping, "20 kN s/m", 0, 1e7, true, true, "", "", "", Source::assumed, "damping of the stop at full contact (scaled by min(1, d / d_r) so that the force is continuous)",
+          "0 to 10 MN s/m"},
   // firing: the recoil of the gun (docs/model.md §14)
-  KeySpec{"firing.impulse", Dimension::impulse, "24 kN s", 0, 1e6, false, true, "", "", "", Source::assumed, "impulse of the recoil force (ESTIMATE: the momentum of a 120 mm round's projectile and propellant gases)",
-          "up to 1 MN s"},
+  KeySpec{"firing.impulse", Dimension::impulse, "24 kN s", 100, 1e6, true, true, "", "", "", Source::assumed, "impulse of the recoil force (ESTIMATE: the momentum of a 120 mm round's projectile and propellant gases)",
+          "100 N s (about a 20 mm round's momentum) to 1 MN s"},
   KeySpec{"firing.duration", Dimension::time, "0.12 s", 1e-3, 10, true, true, "", "", "", Source::assumed, "duration of the half-sine recoil force (ESTIMATE: the recoil stroke's time)",
           "1 ms to 10 s"},
   KeySpec{"firing.trunnion_position", Dimension::length, "0.3 m", -20, 20, true, true, "", "", "", Source::assumed, "trunnion from the CG, positive forward",
@@ -196,10 +196,10 @@ constexpr std::array kKeys{
   KeySpec{"firing.elevation", Dimension::angle, "0 deg", -0.5 * kPi, 0.5 * kPi, false, false, "", "", "", Source::assumed, "barrel elevation above the hull's horizontal",
           "within +-90 deg"},
   // ride: limits and sampling of the ride studies (docs/model.md §13, §14)
-  KeySpec{"ride.absorbed_power_limit", Dimension::power, "6 W", 0, 1e4, false, true, "", "", "", Source::specification, "absorbed power at the driver seat that limits the ride speed (the U.S. Army's 6 W)",
-          "up to 10 kW"},
-  KeySpec{"ride.shock_limit", Dimension::acceleration, "2.5 g", 0, 1e4, false, true, "", "", "", Source::specification, "peak driver acceleration (30 Hz low-pass) that limits the speed over an obstacle (the U.S. Army's 2.5 g)",
-          "up to 1000 g"},
+  KeySpec{"ride.absorbed_power_limit", Dimension::power, "6 W", 0.01, 1000, true, true, "", "", "", Source::specification, "absorbed power at the driver seat that limits the ride speed (the U.S. Army's 6 W)",
+          "0.01 W to 1 kW (the criteria in use are 6 W and 10 W)"},
+  KeySpec{"ride.shock_limit", Dimension::acceleration, "2.5 g", 0.1, 1e4, true, true, "", "", "", Source::specification, "peak driver acceleration (30 Hz low-pass) that limits the speed over an obstacle (the U.S. Army's 2.5 g)",
+          "0.1 m/s^2 to 1000 g"},
   KeySpec{"ride.sample_rate", Dimension::frequency, "500 Hz", 100, 1e5, true, true, "", "", "", Source::numerical, "samples per second of the driver's acceleration and the recorded time series (the filters need 30 Hz resolved)",
           "100 Hz (3 samples per period at 30 Hz) to 100 kHz"},
 };
@@ -1137,6 +1137,14 @@ UnitParams Config::resolve() const {
       r.has("simulation.absolute_tolerance") ? r.number("simulation.absolute_tolerance") : sim.relative_tolerance;
   sim.output_rate_Hz = r.number("simulation.output_rate");
 
+  // The vehicle's sections are read by resolve_vehicle(); every value given is checked here too.
+  for (const auto& k : kKeys) {
+    const std::string sec = section_of(k.key);
+    if ((sec != "vehicle" && sec != "stops" && sec != "firing" && sec != "ride") || !r.has(k.key)) continue;
+    if (k.dim == Dimension::choice) (void)r.choice(k.key);
+    else if (k.dim == Dimension::length_list) (void)r.lengths(k.key);
+    else (void)r.number(k.key);
+  }
   check_travel(p);
   check_motion_within_travel(mo);
   if (g.model == GasModel::nitrogen) {  // the charge and the process over the travel within the equation of state

@@ -120,12 +120,18 @@ TEST(Config, KeysTheModelIgnoresAreRefused) {
 // smaller (bar or kN for Pa and N, mm for m) falls outside the physical range
 // of every dimensional key, except where 0 or both limits are physical (named).
 TEST(Config, BareNumbersOffByAThousandAreRefused) {
-  const std::set<std::string> lower_not_caught = {"linkage.pin_offset", "motion.full_rebound"};
+  // Positions from the CG and the contact length may be small (or zero): a value 1000 times too small is a position.
+  const std::set<std::string> lower_not_caught = {"linkage.pin_offset",        "motion.full_rebound",
+                                                  "vehicle.contact_length",    "vehicle.driver_position",
+                                                  "firing.trunnion_position", "firing.trunnion_height",
+                                                  "vehicle.pad_damping",       "vehicle.linear_damping",
+                                                  "stops.damping"};
   int checked = 0;
   for (const auto& k : config::key_table()) {
     using units::Dimension;
     if (k.default_value.empty() || k.dim == Dimension::choice || k.dim == Dimension::count ||
         k.dim == Dimension::dimensionless || k.dim == Dimension::angle || k.dim == Dimension::text ||
+        k.dim == Dimension::length_list ||
         k.key == "gas.thermal_time_constant" || k.key == "hydraulics.transition_pressure") {
       continue;
     }
