@@ -39,6 +39,17 @@ nlohmann::ordered_json config_json(const config::Config& c) {
       e["value"] = v->text;
       if (choice) {
         e["si"] = v->text;
+      } else if (k.dim == units::Dimension::length_list) {
+        // A list of lengths: each element in m.
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        std::string_view rest = v->text;
+        while (true) {
+          const auto comma = rest.find(',');
+          list.push_back(units::parse_quantity(rest.substr(0, comma), units::Dimension::length, k.key));
+          if (comma == std::string_view::npos) break;
+          rest = rest.substr(comma + 1);
+        }
+        e["si"] = list;
       } else if (k.dim == units::Dimension::count) {
         e["si"] = static_cast<long long>(units::parse_quantity(v->text, units::Dimension::dimensionless, k.key));
       } else {

@@ -310,7 +310,7 @@ TEST(Reference, DocsAndReadmeHoldExactlyTheGeneratedText) {
 TEST(KeyWalk, ValuesJustOutsideEachBoundAreRejectedNamingTheKey) {
   int checked = 0;
   for (const auto& k : config::key_table()) {
-    if (k.dim == Dimension::choice || k.dim == Dimension::text) continue;
+    if (k.dim == Dimension::choice || k.dim == Dimension::text || k.dim == Dimension::length_list) continue;  // lists: tests/vehicle
     const std::string key(k.key);
     for (const bool upper : {false, true}) {
       const double b = upper ? k.max : k.min;
@@ -329,7 +329,7 @@ TEST(KeyWalk, ValuesJustOutsideEachBoundAreRejectedNamingTheKey) {
 TEST(KeyWalk, ValuesJustInsideEachBoundAreAcceptedUnlessACrossCheckForbids) {
   std::set<std::pair<std::string, bool>> seen;
   for (const auto& k : config::key_table()) {
-    if (k.dim == Dimension::choice || k.dim == Dimension::text) continue;
+    if (k.dim == Dimension::choice || k.dim == Dimension::text || k.dim == Dimension::length_list) continue;  // lists: tests/vehicle
     const std::string key(k.key);
     for (const bool upper : {false, true}) {
       const double b = upper ? k.max : k.min;
@@ -356,7 +356,7 @@ TEST(KeyWalk, ValuesJustInsideEachBoundAreAcceptedUnlessACrossCheckForbids) {
 
 TEST(KeyWalk, NonFiniteValuesAreRejectedNamingTheKey) {
   for (const auto& k : config::key_table()) {
-    if (k.dim == Dimension::choice || k.dim == Dimension::text) continue;
+    if (k.dim == Dimension::choice || k.dim == Dimension::text || k.dim == Dimension::length_list) continue;  // lists: tests/vehicle
     const std::string key(k.key);
     for (const std::string value : {"nan", "NaN", "inf", "-inf"}) {
       const CliRun r = config_for(k, key + "=" + value);
@@ -369,7 +369,7 @@ TEST(KeyWalk, NonFiniteValuesAreRejectedNamingTheKey) {
 
 TEST(KeyWalk, UnitsOfAnotherDimensionAreRejectedNamingTheKeyAndTheUnit) {
   for (const auto& k : config::key_table()) {
-    if (k.dim == Dimension::choice || k.dim == Dimension::text) continue;
+    if (k.dim == Dimension::choice || k.dim == Dimension::text || k.dim == Dimension::length_list) continue;  // lists: tests/vehicle
     const std::string key(k.key);
     const std::string unit = k.dim == Dimension::pressure ? "mm" : "MPa";
     const std::string value = "1 " + unit;

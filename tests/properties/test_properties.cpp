@@ -60,7 +60,10 @@ std::vector<Axis> axes() {
   std::vector<Axis> out;
   const Config defaults = Config::defaults();
   for (const auto& k : config::key_table()) {
-    if (k.dim == Dimension::choice || k.default_value.empty() || k.key.starts_with("simulation.")) continue;
+    if (k.dim == Dimension::choice || k.dim == Dimension::length_list || k.default_value.empty() ||
+        k.key.starts_with("simulation.")) {
+      continue;
+    }
     // Keys that do not apply to the built-in model are refused there.
     if (!config::condition_holds(k.applies_when, [&](std::string_view key) { return defaults.choice(key); },
                                  [&](std::string_view key) { return defaults.get(key).has_value(); })) {
