@@ -56,6 +56,10 @@ constexpr std::pair<std::string_view, units::Dimension> kDimensions[] = {
     {"frequency", units::Dimension::frequency},         {"velocity", units::Dimension::velocity},
     {"time", units::Dimension::time},                   {"temperature", units::Dimension::temperature},
     {"volume", units::Dimension::volume},
+    {"mass", units::Dimension::mass},                   {"moment of inertia", units::Dimension::inertia},
+    {"damping coefficient", units::Dimension::damping}, {"impulse", units::Dimension::impulse},
+    {"acceleration", units::Dimension::acceleration},   {"stiffness", units::Dimension::stiffness},
+    {"power", units::Dimension::power},
 };
 
 }  // namespace

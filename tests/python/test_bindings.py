@@ -76,7 +76,7 @@ def test_key_table():
             continue
         if k.default is None:
             assert cfg.get(k.key) is None, k.key
-        elif k.dimension == "choice":
+        elif k.dimension in ("choice", "list of lengths"):  # a list is held as its comma-separated text
             assert cfg.get(k.key) == k.default, k.key
         else:
             assert isusim.parse_quantity(cfg.get(k.key), k.dimension, k.key) == \

@@ -200,7 +200,7 @@ def test_parse_quantity_documented_example():
     assert isusim.parse_quantity("4.5 mm", "length") == pytest.approx(4.5e-3, rel=1e-15)
     assert isusim.parse_quantity(0.002, "flow") == 0.002  # a bare number is SI
     for k in isusim.key_table():  # every dimension name of the key table is accepted
-        if k.dimension != "choice" and k.default is not None:
+        if k.dimension not in ("choice", "list of lengths") and k.default is not None:
             isusim.parse_quantity(k.default, k.dimension, k.key)
     with pytest.raises(isusim.InputError, match="unknown dimension \"furlong\".*flow"):
         isusim.parse_quantity("1", "furlong")
