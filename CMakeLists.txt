@@ -48,17 +48,19 @@ if(ISUSIM_BUILD_FUZZ)
 endif()
 
 # The library, one folder per layer (docs/model.md): core (units, conventions,
-# errors), config (the validated parameters), unit (the physical parts of the
+# errors, FFT), config (the validated parameters), unit (the physical parts of the
 # suspension unit), motion (prescribed wheel motions), quasistatic (stepping the
 # quasi-static cycle), transient (the time-domain unit and its CVODE
-# integration), studies (what the commands compute), design (optimisation,
-# tolerance analysis and fits of design studies), io (tables and files).
+# integration), terrain (course profiles), ride (ride metrics), studies (what
+# the commands compute), design (optimisation, tolerance analysis and fits of
+# design studies), io (tables and files).
 # Compiled once (position-independent objects) into the static isusim_core, which
 # the command line, the tests and the Python extension link, and into the shared
 # libisusim_core that `cmake --install` installs for other projects (see below).
 add_library(isusim_objects OBJECT
   src/core/units.cpp
   src/core/number.cpp
+  src/core/fft.cpp
   src/core/version.cpp
   src/config/config.cpp
   src/unit/disc_spring.cpp
@@ -83,6 +85,16 @@ add_library(isusim_objects OBJECT
   src/studies/bench_data.cpp
   src/studies/calibration.cpp
   src/studies/gas.cpp
+  src/studies/terrain.cpp
+  src/terrain/profile.cpp
+  src/terrain/profile_csv.cpp
+  src/terrain/spectrum.cpp
+  src/terrain/roughness.cpp
+  src/terrain/course.cpp
+  src/ride/ride_metrics.cpp
+  src/vehicle/vehicle.cpp
+  src/vehicle/simulate.cpp
+  src/studies/vehicle_study.cpp
   src/studies/transient_study.cpp
   src/studies/least_squares.cpp
   src/studies/registry.cpp
@@ -134,6 +146,9 @@ add_executable(isusim
   apps/isusim/cmd_sweep.cpp
   apps/isusim/cmd_calibrate.cpp
   apps/isusim/cmd_gas.cpp
+  apps/isusim/cmd_terrain.cpp
+  apps/isusim/cmd_ride.cpp
+  apps/isusim/course_options.cpp
   apps/isusim/cmd_transient.cpp
   apps/isusim/cmd_optimize.cpp
   apps/isusim/cmd_tolerance.cpp

@@ -10,6 +10,8 @@ endfunction()
 
 isusim_add_bench(bench_gas)
 isusim_add_bench(bench_model)
+isusim_add_bench(bench_terrain)
 isusim_add_bench(bench_transient)
 isusim_add_bench(bench_design)
 isusim_add_bench(bench_fmu)
+isusim_add_bench(bench_vehicle)

@@ -12,7 +12,7 @@ set(ISUSIM_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/isusim)
 
 # NO_EXTRAS: no LTO (its serial-compilation notice would be the only warning of the build).
 pybind11_add_module(_isusim MODULE NO_EXTRAS src/module.cpp src/bind_config.cpp src/bind_studies.cpp
-                     src/bind_io.cpp src/bind_transient.cpp src/bind_design.cpp src/bind_fmu.cpp)
+                    src/bind_io.cpp src/bind_transient.cpp src/bind_design.cpp src/bind_fmu.cpp src/bind_vehicle.cpp)
 target_link_libraries(_isusim PRIVATE isusim::core isusim_warnings)
 set_target_properties(_isusim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ISUSIM_PY_PACKAGE_DIR})
 
@@ -67,7 +67,15 @@ if(ISUSIM_BUILD_TESTS)
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_files.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_cli_command_line.py
                    ${CMAKE_SOURCE_DIR}/tests/python/test_plot.py)
-  set_tests_properties(python_bindings python_paper_smoke python_design python_cli_files PROPERTIES
+  # Courses and ride metrics against SciPy (Welch PSD, analogue filter gains) and the command line's bad input.
+  add_test(NAME python_terrain_ride
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_terrain_ride.py)
+  # The vehicle's modes against an independent linear system, threads, bad input.
+  add_test(NAME python_vehicle
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_vehicle_cli.py)
+  set_tests_properties(python_bindings python_paper_smoke python_design python_cli_files python_terrain_ride python_vehicle PROPERTIES
                        ENVIRONMENT "${ISUSIM_PY_TEST_ENV}" LABELS "python" TIMEOUT 300)
   # The time-domain unit: bindings against the command line, the finding, figures, motion files, examples.
   add_test(NAME python_transient

@@ -143,11 +143,16 @@ void add_static_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_gas_command(CLI::App& app);
+void add_terrain_command(CLI::App& app);
 void add_transient_command(CLI::App& app);
 void add_response_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_tolerance_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_fmu_command(CLI::App& app);
+void add_ride_command(CLI::App& app);
+void add_ride_limit_command(CLI::App& app);
+void add_obstacle_command(CLI::App& app);
+void add_fire_command(CLI::App& app);
 
 }  // namespace isusim::cli

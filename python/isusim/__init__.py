@@ -12,6 +12,11 @@ the time domain: ``isusim.transient``, ``isusim.response``, see isusim.transient
     r.tables["cycle"]["F_w_N"]                      # NumPy arrays keyed by the CSV columns
     r.to_pandas("cycle")                            # a DataFrame, where pandas is installed
 
+Courses and ride metrics (isusim.ride)::
+
+    t = isusim.terrain("iso8608:D", length="500 m")  # `isusim terrain`: table "terrain" (x_m, z_m)
+    isusim.absorbed_power(a_m_s2, dt_s)             # W; weighted_rms(a, dt, "Wk"), vdv(a, dt)
+
 Every quantity is SI; names carry the unit suffix of the CSV columns. Bad input
 raises InputError (a ValueError), a numerical failure NumericalError (a
 RuntimeError); both carry the library's message, with the Python call named
@@ -50,6 +55,16 @@ __all__ = [
     "calibrate",
     "table_to_pandas",
     "write_table_csv",
+    "terrain",
+    "Profile",
+    "absorbed_power",
+    "absorbed_power_output",
+    "weighted_acceleration",
+    "weighted_rms",
+    "vdv",
+    "peak_lowpassed",
+    "rms",
+    "weighting_response",
     "optimize",
     "tolerance",
     "fit",
@@ -62,6 +77,11 @@ __all__ = [
     "stiffening_finding",
     "bode_figure",
     "force_velocity_figure",
+    "ride",
+    "vehicle_modes",
+    "ride_limit",
+    "obstacle",
+    "fire",
 ]
 
 __version__ = "0.1.0"
@@ -502,6 +522,20 @@ def sweep(
     return Result(json.loads(summary_text), {"sweep": cols})
 
 
+# Courses and ride metrics (python/isusim/ride.py), re-exported at the top level.
+from .ride import (  # noqa: E402  (after Result, which ride.terrain() returns)
+    Profile,
+    absorbed_power,
+    absorbed_power_output,
+    peak_lowpassed,
+    rms,
+    terrain,
+    vdv,
+    weighted_acceleration,
+    weighted_rms,
+    weighting_response,
+)
+
 # Design by target (docs/design.md): optimize, tolerance, fit with the study dicts.
 from . import design  # noqa: E402
 from .design import bench_loops, fit, optimize, tolerance  # noqa: E402
@@ -519,3 +553,5 @@ from .transient import (  # noqa: E402
 # The unit as a co-simulation FMU (docs/fmu.md).
 from .fmu import fmu  # noqa: E402
 
+# The tracked vehicle on its units (docs/model.md §14): ride, modes, ride limit, obstacles, firing.
+from .vehicle import fire, obstacle, ride, ride_limit, vehicle_modes  # noqa: E402
