@@ -11,7 +11,12 @@ namespace isusim::fmu {
 using units::Dimension;
 
 bool is_fmu_parameter(const config::KeySpec& key) {
-  if (key.dim == Dimension::choice || key.dim == Dimension::text) return false;
+  if (key.dim == Dimension::choice || key.dim == Dimension::text || key.dim == Dimension::length_list) return false;
+  // The FMU is one unit: the vehicle around it ([vehicle], [stops], [firing],
+  // [ride]) is the importer's model.
+  for (const char* section : {"vehicle.", "stops.", "firing.", "ride."}) {
+    if (key.key.starts_with(section)) return false;
+  }
   if (key.key.starts_with("motion.")) return key.key == "motion.full_jounce" || key.key == "motion.full_rebound";
   // The sampling of `isusim transient`'s records; the master's communication points replace them.
   return key.key != "simulation.samples_per_cycle" && key.key != "simulation.cycles" &&
