@@ -258,7 +258,9 @@ double parse_quantity(std::string_view text, Dimension dim, std::string_view key
   const std::string_view unit = trim(std::string_view(ptr, static_cast<std::size_t>(last - ptr)));
   if (unit.empty()) return value;  // a bare number is SI
   const UnitEntry* u = find_unit(unit);
-  if (u == nullptr || u->dim != dim) {
+  // One element of a list of lengths is a length (the units' table lists "m" as a length first).
+  const bool list_element = dim == Dimension::length_list && u != nullptr && u->dim == Dimension::length;
+  if (u == nullptr || (u->dim != dim && !list_element)) {
     const std::string accepted = accepted_units(dim);
     throw InputError(fmt::format("{} = \"{}\": unit \"{}\" is not a {} unit (allowed: {})", key, shown,
                                  excerpt(unit, 40), dimension_name(dim),

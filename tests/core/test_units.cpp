@@ -30,6 +30,10 @@ TEST(Units, ConvertsToSI) {
   EXPECT_DOUBLE_EQ(parse_quantity("1 psi", Dimension::pressure, "k"), 6894.757293168361);  // NIST SP 811
   EXPECT_DOUBLE_EQ(parse_quantity("2.5e-3", Dimension::length, "k"), 2.5e-3);  // bare number: SI
   EXPECT_DOUBLE_EQ(parse_quantity("-4 mm", Dimension::length, "k"), -4e-3);
+  // One element of a list of lengths (vehicle.stations) in any length unit; 1 in = 25.4 mm exactly.
+  EXPECT_DOUBLE_EQ(parse_quantity("1 m", Dimension::length_list, "k"), 1.0);
+  EXPECT_DOUBLE_EQ(parse_quantity("-1.5 in", Dimension::length_list, "k"), -0.0381);
+  EXPECT_THROW(parse_quantity("1 kg", Dimension::length_list, "k"), isusim::InputError);
 }
 
 TEST(Units, RejectsWrongDimensionNamingTheKey) {
