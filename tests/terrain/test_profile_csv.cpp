@@ -58,7 +58,7 @@ TEST(ProfileCsv, RefusesEveryBadRowNamingIt) {
   expect_error("x_m,z_m\n0,0\n0.2,0\n1.0,0\n", {"p.csv:4 (row 3)", "0.8 m after", "--max-gap"});
   expect_error("x_m,z_m\n0,0\n0.2\n", {"row 2", "1 cell(s), the header has 2"});
   expect_error("x_m,z_m\n0,0\n1e999,0\n", {"row 2", "out of the range"});
-  expect_error(std::string("x_m,z_m\n0,0\n0.1,0\0\n", 21), {"NUL"});
+  expect_error(std::string("x_m,z_m\n0,0\n0.1,0\0\n", 19), {"NUL"});  // 19 characters, the NUL among them
   expect_error("\xFF\xFEx", {"UTF-16"});
   EXPECT_EQ(error_of("x_m,z_m\n0,0\n1.0,0\n", 2.0), "no error");  // a larger gap allowed
   expect_error("x_m,z_m\n0,0\n1,0\n", {"--max-gap = 0 m"}, 0.0);
