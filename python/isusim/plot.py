@@ -507,8 +507,8 @@ def plot_run(out_dir: str) -> list:
     else:
         present = sorted(os.listdir(out_dir))
         run = {}
-    todo = [(name, draw) for name, draw in FIGURES if name in present]
-    if not todo:
+    drawable = [(name, draw) for name, draw in FIGURES if name in present]
+    if not drawable:
         what = f"the run of `isusim {manifest.get('command', '?')}`" if manifest else "the folder"
         raise PlotError(f"{out_dir}: nothing to plot in {what} (no {', '.join(n for n, _ in FIGURES)})")
 
@@ -518,7 +518,7 @@ def plot_run(out_dir: str) -> list:
     import matplotlib.pyplot as plt
 
     written = []
-    for _, draw in todo:
+    for _, draw in drawable:
         out = draw(plt, out_dir, run)
         written += out if isinstance(out, list) else [out]
     if manifest is not None:
