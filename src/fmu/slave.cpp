@@ -165,9 +165,13 @@ StepReport Slave::do_step(double t, double h) {
     std::vector<double> ys(n);
     std::vector<double> ym(n);
     std::vector<double> rates(n);
-    EnergyIntegrals energy = state_.energy;
-    double t_a = t_k;
-    UnitPowers p_a = drive.evaluate(t_k, state_.y).powers;
+    EnergyQuadrature quad;
+    quad.energy = state_.energy;
+    quad.start(t_k, drive.evaluate(t_k, state_.y).powers);
+    const auto midpoint = [&](double tm) {
+      integ.interpolate(tm, ym);
+      return drive.evaluate(tm, ym).powers;
+    };
     bool cavitation = state_.cavitation_reported;
     const auto note = [&](double tt, const UnitEvaluation& e) {
       if (!cavitation && e.out.p_m_Pa < m.vapour_pressure_Pa) {
@@ -188,13 +192,8 @@ StepReport Slave::do_step(double t, double h) {
       std::copy(integ.state().begin(), integ.state().end(), ys.begin());
       e = drive.evaluate(tt, ys);
       note(tt, e);
-      // The energies over the internal step, Simpson's rule as in isusim transient.
-      if (tt > t_a) {
-        integ.interpolate(0.5 * (t_a + tt), ym);
-        energy.add(t_a, tt, p_a, drive.evaluate(0.5 * (t_a + tt), ym).powers, e.powers);
-      }
-      t_a = tt;
-      p_a = e.powers;
+      // The energies over the internal step, the quadrature of isusim transient.
+      quad.advance(tt, e.powers, midpoint);
       bool restart = false;
       if (end == StepEnd::root) {
         if (integ.roots_found()[kCavitationRoot] != 0 && !cavitation) {
@@ -204,6 +203,7 @@ StepReport Slave::do_step(double t, double h) {
         }
         integ.interpolate_rate(tt, rates);
         restart = drive.apply_valve_events(tt, ys, integ.roots_found(), drive.rates_of(rates), e, nullptr);
+        quad.cut();
       }
       // The end of the step (an event located at it is applied first; the
       // next step restarts the integration anyway).
@@ -213,7 +213,7 @@ StepReport Slave::do_step(double t, double h) {
     state_.t_s = integ.time();
     state_.y = ys;
     state_.memory = drive.memory;
-    state_.energy = energy;
+    state_.energy = quad.energy;
     state_.step_start_s = t_k;
     state_.step_W_D_m = W0;
     state_.step_W_D_dot_m_s = v0;

@@ -161,39 +161,31 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
     }
   };
   // The energies, integrated along the solution from one return of the
-  // integrator to the next (Simpson's rule, the midpoint from the dense
-  // output), split at the window's start.
-  EnergyIntegrals energy;
+  // integrator to the next (EnergyQuadrature: the midpoint, where needed,
+  // from the dense output), split at the window's start.
+  EnergyQuadrature quad;
   EnergyIntegrals energy_at_window;
   std::vector<double> y_window;
   std::vector<double> ym(n);
-  double t_a = t0;
   const UnitEvaluation e0 = drive.evaluate(t0, y);
   look(t0, e0);
-  UnitPowers p_a = e0.powers;
+  quad.start(t0, e0.powers);
   if (window_start <= t0) {
-    energy_at_window = energy;
+    energy_at_window = quad.energy;
     y_window = y;
   }
+  const auto midpoint = [&](double t) {
+    integ.interpolate(t, ym);
+    return drive.evaluate(t, ym).powers;
+  };
   const auto integrate_to = [&](double b, const UnitPowers& p_b) {
-    const auto piece = [&](double a, double c, const UnitPowers& pa, const UnitPowers& pc) {
-      if (!(c > a)) return;
-      const double mid = 0.5 * (a + c);
-      integ.interpolate(mid, ym);
-      energy.add(a, c, pa, drive.evaluate(mid, ym).powers, pc);
-    };
-    if (y_window.empty() && window_start > t_a && window_start <= b) {
+    if (y_window.empty() && window_start > quad.time() && window_start <= b) {
       y_window.resize(n);
       integ.interpolate(window_start, y_window);
-      const UnitPowers p_w = drive.evaluate(window_start, y_window).powers;
-      piece(t_a, window_start, p_a, p_w);
-      energy_at_window = energy;
-      piece(window_start, b, p_w, p_b);
-    } else {
-      piece(t_a, b, p_a, p_b);
+      quad.advance(window_start, drive.evaluate(window_start, y_window).powers, midpoint);
+      energy_at_window = quad.energy;
     }
-    t_a = b;
-    p_a = p_b;
+    quad.advance(b, p_b, midpoint);
   };
 
   if (!times.empty() && times.front() <= t0) emit(t0);
@@ -227,25 +219,27 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
     // The stop time reached (an event located at it is applied first).
     if (end == StepEnd::stop || t >= t_stop) {
       if (t_stop >= t_end) break;
+      quad.cut();  // a breakpoint of the motion: its acceleration (a spline's) jumps here
       if (motion.next_kink_s(piece_start)) {  // a kink of the motion: the next interval's line from here
         start_piece(t);
         integ.restart(ys);
-        p_a = drive.evaluate(t, ys).powers;  // the input power jumps with the velocity
+        quad.start(t, drive.evaluate(t, ys).powers);  // the input power jumps with the velocity
         continue;
       }
     }
+    if (end == StepEnd::root) quad.cut();  // a valve event: the powers may have a kink here
     if (restart) integ.restart(ys);
   }
 
   // The energies over the window, and the stored energies at its ends.
   const std::span<const double> y_end = integ.state();
   if (y_window.empty()) y_window.assign(y_end.begin(), y_end.end());
-  const auto quad = [&](std::size_t i) { return energy.J[i] - energy_at_window.J[i]; };
-  sum.energy_J = quad(0);
-  sum.damper_dissipation_J = quad(1);
-  sum.friction_dissipation_J = quad(2);
-  sum.oil_convected_J = quad(3);
-  sum.gas_heat_J = quad(4);
+  const auto in_window = [&](std::size_t i) { return quad.energy.J[i] - energy_at_window.J[i]; };
+  sum.energy_J = in_window(0);
+  sum.damper_dissipation_J = in_window(1);
+  sum.friction_dissipation_J = in_window(2);
+  sum.oil_convected_J = in_window(3);
+  sum.gas_heat_J = in_window(4);
   const StoredEnergy e_start = stored_energy(m, unpack_state(m, y_window), motion.at(window_start).displacement_m);
   const StoredEnergy e_end = stored_energy(m, unpack_state(m, y_end), motion.at(t_end).displacement_m);
   sum.oil_energy_change_J = e_end.oil_J - e_start.oil_J;

@@ -83,6 +83,64 @@ bool UnitDrive::apply_valve_events(double t, std::span<const double> y, std::spa
   }
 }
 
+void EnergyQuadrature::start(double t, const UnitPowers& p) {
+  count_ = 0;
+  push(t, EnergyIntegrals::of(p));
+}
+
+void EnergyQuadrature::cut() {
+  t_[0] = t_[count_ - 1];
+  p_[0] = p_[count_ - 1];
+  count_ = 1;
+}
+
+void EnergyQuadrature::push(double t, const std::array<double, 5>& p) {
+  if (count_ == t_.size()) {
+    for (std::size_t i = 0; i + 1 < count_; ++i) {
+      t_[i] = t_[i + 1];
+      p_[i] = p_[i + 1];
+    }
+    --count_;
+  }
+  t_[count_] = t;
+  p_[count_] = p;
+  ++count_;
+}
+
+bool EnergyQuadrature::add_from_history(double b, const std::array<double, 5>& pb) {
+  constexpr std::size_t K = kHistory + 1;  // the interpolation points: the history and b
+  if (count_ < kHistory) return false;
+  std::array<double, K> x{};
+  std::copy(t_.begin(), t_.end(), x.begin());
+  x[K - 1] = b;
+  const double h = b - x[K - 2];
+  for (std::size_t i = 0; i + 2 < K; ++i) {
+    const double gap = x[i + 1] - x[i];
+    if (!(gap >= 0.25 * h && gap <= 4.0 * h)) return false;
+  }
+  // The Lagrange basis integrated over [x_{K-2}, b] by the three-point Gauss
+  // rule (exact for polynomials of degree 5).
+  const double c = 0.5 * std::sqrt(0.6);
+  const std::array<double, 3> nodes{x[K - 2] + (0.5 - c) * h, x[K - 2] + 0.5 * h, x[K - 2] + (0.5 + c) * h};
+  const std::array<double, 3> weights{5.0 / 18.0 * h, 8.0 / 18.0 * h, 5.0 / 18.0 * h};
+  std::array<double, K> w{};
+  for (std::size_t i = 0; i < K; ++i) {
+    for (std::size_t g = 0; g < nodes.size(); ++g) {
+      double L = 1.0;
+      for (std::size_t j = 0; j < K; ++j) {
+        if (j != i) L *= (nodes[g] - x[j]) / (x[i] - x[j]);
+      }
+      w[i] += weights[g] * L;
+    }
+  }
+  for (std::size_t k = 0; k < pb.size(); ++k) {
+    double sum = w[K - 1] * pb[k];
+    for (std::size_t i = 0; i < kHistory; ++i) sum += w[i] * p_[i][k];
+    energy.J[k] += sum;
+  }
+  return true;
+}
+
 void check_finite_state(double t, std::span<const double> y) {
   for (const double v : y) {
     if (!std::isfinite(v)) throw NumericalError(fmt::format("time-domain unit: a non-finite state at t = {:.9g} s", t));

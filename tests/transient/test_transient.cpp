@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <string>
 #include <unistd.h>
@@ -179,6 +180,8 @@ TEST(Transient, EnergyBalanceConvergesWithTheTolerance) {
       EXPECT_GT(s.energy_J, 0.0);
     }
     const std::string name = sets.empty() ? "paper motion" : fmt::format("{}", fmt::join(sets, " "));
+    std::cout << fmt::format("{}: |residual| / input work {:.2e}, {:.2e}, {:.2e} at rtol 1e-5, 1e-7, 1e-9\n", name,
+                             residuals[0], residuals[1], residuals[2]);
     EXPECT_LT(residuals[1], 1e-5) << name;
     EXPECT_LT(residuals[2], residuals[0] / 100.0) << name << ": " << residuals[0] << " -> " << residuals[2];
   }

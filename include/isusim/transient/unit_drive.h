@@ -67,14 +67,50 @@ struct EnergyIntegrals {
   static std::array<double, 5> of(const UnitPowers& p) {
     return {p.input_W, p.damper_W, p.friction_W, p.oil_convected_W, p.gas_heat_W};
   }
-  /// Simpson's rule over [a, b] from the powers at a, the midpoint and b.
-  void add(double a, double b, const UnitPowers& pa, const UnitPowers& pm, const UnitPowers& pb) {
-    const auto A = of(pa);
-    const auto M = of(pm);
-    const auto B = of(pb);
-    const double w = (b - a) / 6.0;
-    for (std::size_t i = 0; i < J.size(); ++i) J[i] += w * (A[i] + 4.0 * M[i] + B[i]);
+};
+
+/// The energy integrals advanced along a solution from one return of the
+/// integrator to the next (docs/model.md §11, "Energy balance"). Over [a, b]:
+/// the quartic through the powers at b, at a and at the three returns before
+/// a, integrated exactly, where those points lie on the same smooth piece of
+/// the solution (no restart, breakpoint of the motion or valve event between
+/// them) and are spaced like the step (each gap within a factor 4 of b - a);
+/// else Simpson's rule with the powers at the midpoint. The quartic needs no
+/// evaluation of the unit beyond those at the returns.
+class EnergyQuadrature {
+ public:
+  /// A start at t with powers p: nothing before it is used.
+  void start(double t_s, const UnitPowers& p);
+  /// The solution restarted at the last point: the points before it are not used.
+  void cut();
+  /// Advances to b > time() (else only the powers at time() are replaced);
+  /// `midpoint(t)` gives the powers at t = (time() + b) / 2 when Simpson's rule is needed.
+  template <class Midpoint>
+  void advance(double b_s, const UnitPowers& pb, Midpoint&& midpoint) {
+    const std::array<double, 5> P = EnergyIntegrals::of(pb);
+    const double a = t_[count_ - 1];
+    if (!(b_s > a)) {
+      p_[count_ - 1] = P;
+      return;
+    }
+    if (!add_from_history(b_s, P)) {
+      const std::array<double, 5> M = EnergyIntegrals::of(midpoint(0.5 * (a + b_s)));
+      const double w = (b_s - a) / 6.0;
+      for (std::size_t i = 0; i < P.size(); ++i) energy.J[i] += w * (p_[count_ - 1][i] + 4.0 * M[i] + P[i]);
+    }
+    push(b_s, P);
   }
+  double time() const { return t_[count_ - 1]; }
+
+  EnergyIntegrals energy;
+
+ private:
+  static constexpr std::size_t kHistory = 4;  ///< points before b in the interpolating polynomial
+  bool add_from_history(double b_s, const std::array<double, 5>& pb);
+  void push(double t_s, const std::array<double, 5>& p);
+  std::array<double, kHistory> t_{};          ///< the last points, oldest first
+  std::array<std::array<double, 5>, kHistory> p_{};
+  std::size_t count_ = 0;
 };
 
 /// @throws NumericalError naming the time if a component of y is not finite.
