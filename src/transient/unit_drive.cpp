@@ -110,28 +110,40 @@ void EnergyQuadrature::push(double t, const std::array<double, 5>& p) {
 bool EnergyQuadrature::add_from_history(double b, const std::array<double, 5>& pb) {
   constexpr std::size_t K = kHistory + 1;  // the interpolation points: the history and b
   if (count_ < kHistory) return false;
+  // The points' times from a = t_[kHistory - 1] (the step is [0, h]).
+  const double a = t_[kHistory - 1];
   std::array<double, K> x{};
-  std::copy(t_.begin(), t_.end(), x.begin());
-  x[K - 1] = b;
-  const double h = b - x[K - 2];
+  for (std::size_t i = 0; i < kHistory; ++i) x[i] = t_[i] - a;
+  const double h = b - a;
+  x[K - 1] = h;
   for (std::size_t i = 0; i + 2 < K; ++i) {
     const double gap = x[i + 1] - x[i];
     if (!(gap >= 0.25 * h && gap <= 4.0 * h)) return false;
   }
-  // The Lagrange basis integrated over [x_{K-2}, b] by the three-point Gauss
-  // rule (exact for polynomials of degree 5).
+  // The Lagrange basis integrated over [a, b] by the three-point Gauss rule
+  // (exact for polynomials of degree 5).
   const double c = 0.5 * std::sqrt(0.6);
-  const std::array<double, 3> nodes{x[K - 2] + (0.5 - c) * h, x[K - 2] + 0.5 * h, x[K - 2] + (0.5 + c) * h};
+  const std::array<double, 3> nodes{(0.5 - c) * h, 0.5 * h, (0.5 + c) * h};
   const std::array<double, 3> weights{5.0 / 18.0 * h, 8.0 / 18.0 * h, 5.0 / 18.0 * h};
+  // w_i = sum_g weight_g prod_{j != i} (node_g - x_j) / prod_{j != i} (x_i - x_j).
   std::array<double, K> w{};
-  for (std::size_t i = 0; i < K; ++i) {
-    for (std::size_t g = 0; g < nodes.size(); ++g) {
-      double L = 1.0;
-      for (std::size_t j = 0; j < K; ++j) {
-        if (j != i) L *= (nodes[g] - x[j]) / (x[i] - x[j]);
-      }
-      w[i] += weights[g] * L;
+  for (std::size_t g = 0; g < nodes.size(); ++g) {
+    std::array<double, K> d{};
+    for (std::size_t j = 0; j < K; ++j) d[j] = nodes[g] - x[j];
+    double before = 1.0;  // prod_{j < i} d_j
+    for (std::size_t i = 0; i < K; ++i) {
+      double after = 1.0;  // prod_{j > i} d_j
+      for (std::size_t j = i + 1; j < K; ++j) after *= d[j];
+      w[i] += weights[g] * before * after;
+      before *= d[i];
     }
+  }
+  for (std::size_t i = 0; i < K; ++i) {
+    double den = 1.0;
+    for (std::size_t j = 0; j < K; ++j) {
+      if (j != i) den *= x[i] - x[j];
+    }
+    w[i] /= den;
   }
   for (std::size_t k = 0; k < pb.size(); ++k) {
     double sum = w[K - 1] * pb[k];
