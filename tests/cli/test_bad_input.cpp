@@ -354,17 +354,37 @@ TEST(KeyWalk, ValuesJustInsideEachBoundAreAcceptedUnlessACrossCheckForbids) {
   }
 }
 
+// Every key rejects a non-finite value; the spellings rotate over the keys (one
+// process per key: a sanitized process costs about half a second to start), and
+// the next test gives every spelling to keys of each dimension.
 TEST(KeyWalk, NonFiniteValuesAreRejectedNamingTheKey) {
+  const std::array<std::string, 4> spellings{"nan", "NaN", "inf", "-inf"};
+  std::size_t i = 0;
   for (const auto& k : config::key_table()) {
     if (k.dim == Dimension::choice || k.dim == Dimension::text || k.dim == Dimension::length_list) continue;  // lists: tests/vehicle
     const std::string key(k.key);
-    for (const std::string value : {"nan", "NaN", "inf", "-inf"}) {
+    const std::string& value = spellings[i++ % spellings.size()];
+    const CliRun r = config_for(k, key + "=" + value);
+    EXPECT_EQ(r.code, 2) << key << "=" << value << ": " << r.out;
+    EXPECT_TRUE(contains(r.out, key + " = ")) << key << "=" << value << ": " << r.out;
+    EXPECT_TRUE(contains(r.out, "finite")) << key << "=" << value << ": " << r.out;
+  }
+  EXPECT_GE(i, spellings.size());
+}
+
+TEST(KeyWalk, EveryNonFiniteSpellingIsRejectedInEveryDimension) {
+  std::set<Dimension> dimensions;
+  for (const auto& k : config::key_table()) {
+    if (k.dim == Dimension::choice || k.dim == Dimension::text || k.dim == Dimension::length_list) continue;
+    if (!dimensions.insert(k.dim).second) continue;  // the first key of each dimension
+    const std::string key(k.key);
+    for (const std::string value : {"nan", "NaN", "inf", "-inf", "+inf", "Infinity"}) {
       const CliRun r = config_for(k, key + "=" + value);
       EXPECT_EQ(r.code, 2) << key << "=" << value << ": " << r.out;
       EXPECT_TRUE(contains(r.out, key + " = ")) << key << "=" << value << ": " << r.out;
-      EXPECT_TRUE(contains(r.out, "finite")) << key << "=" << value << ": " << r.out;
     }
   }
+  EXPECT_GE(dimensions.size(), 5U);
 }
 
 TEST(KeyWalk, UnitsOfAnotherDimensionAreRejectedNamingTheKeyAndTheUnit) {
