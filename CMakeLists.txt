@@ -93,6 +93,7 @@ add_library(isusim_objects OBJECT
   src/terrain/course.cpp
   src/ride/ride_metrics.cpp
   src/vehicle/vehicle.cpp
+  src/vehicle/recoil.cpp
   src/vehicle/simulate.cpp
   src/studies/vehicle_study.cpp
   src/studies/transient_study.cpp
@@ -107,6 +108,7 @@ add_library(isusim_objects OBJECT
   src/design/fit.cpp
   src/io/table.cpp
   src/io/csv.cpp
+  src/io/series_csv.cpp
   src/io/atomic_file.cpp
   src/io/run_folder.cpp
 )

@@ -53,6 +53,7 @@ add_library(isusim_core_web STATIC
   ${ISUSIM_ROOT}/src/studies/studies.cpp
   ${ISUSIM_ROOT}/src/studies/gas.cpp
   ${ISUSIM_ROOT}/src/io/table.cpp
+  ${ISUSIM_ROOT}/src/io/series_csv.cpp
 )
 target_include_directories(isusim_core_web PUBLIC "${ISUSIM_ROOT}/include")
 target_include_directories(isusim_core_web SYSTEM PUBLIC "${web_include}")

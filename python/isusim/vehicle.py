@@ -158,16 +158,26 @@ def findings(data: dict) -> list:
                        f"absorbed power at the highest speed ({v[-1] * 3.6:.0f} km/h) larger with d1 = 3 mm, same seed",
                        bool(p3[-1] > p5[-1]),
                        [(f"{s * 3.6:.0f} km/h", f"{a:.3g} W (3 mm), {b:.3g} W (5 mm)") for s, a, b in zip(v, p3, p5)]))
-    # 3. The front stations carry the firing transient.
+    # 3. The front stations carry the firing transient. The recoil acts above
+    # the CG: it pitches the nose up, unloading the front units and compressing
+    # the rear ones, then the hull swings back. "Carry" is the unit force's
+    # swing (largest minus smallest over the response); the largest
+    # compression is shown beside it, since it belongs to the rear.
     f = data["fire"]["fire"]
-    cols = sorted(k for k in f if k.startswith("F_unit_"))
-    dev = [float(np.max(np.abs(np.asarray(f[c]) - np.asarray(f[c])[0]))) for c in cols]
     stations = data["fire"].summary["vehicle"]["stations_m"]
-    front, rear = dev[int(np.argmax(stations))], dev[int(np.argmin(stations))]
+    swing, rise, drop = [], [], []
+    for j in range(len(stations)):
+        F = np.asarray(f[f"F_unit_{j + 1}_N"])
+        swing.append(float(F.max() - F.min()))
+        rise.append(float(F.max() - F[0]))
+        drop.append(float(F[0] - F.min()))
+    i_front, i_rear = int(np.argmax(stations)), int(np.argmin(stations))
     out.append(Finding("The front stations carry the firing transient.",
-                       "the largest unit-force change of the front station exceeds the rear station's",
-                       bool(front > rear),
-                       [(f"station {x:+.2f} m", f"{d / 1e3:.2f} kN") for x, d in zip(stations, dev)]))
+                       "the front station's unit-force swing (largest minus smallest) is the largest of all stations; "
+                       "the rear station's compression is the largest (the recoil above the CG pitches the nose up)",
+                       bool(int(np.argmax(swing)) == i_front and int(np.argmax(rise)) == i_rear),
+                       [(f"station {x:+.2f} m", f"swing {s / 1e3:.2f} kN (+{r / 1e3:.2f} / -{d / 1e3:.2f} kN)")
+                        for x, s, r, d in zip(stations, swing, rise, drop)]))
     return out
 
 

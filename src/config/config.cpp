@@ -187,10 +187,13 @@ constexpr std::array kKeys{
   KeySpec{"stops.damping", Dimension::damping, "20 kN s/m", 0, 1e7, true, true, "", "", "", Source::assumed, "damping of the stop at full contact (scaled by min(1, d / d_r) so that the force is continuous)",
           "0 to 10 MN s/m"},
   // firing: the recoil of the gun (docs/model.md §14)
+  KeySpec{"firing.history", Dimension::choice, "half_sine", 0, 0, true, true, "half_sine|file", "", "", Source::specification, "the recoil force's history: a half-sine of firing.impulse over firing.duration, or a measured or computed history from firing.file"},
+  KeySpec{"firing.file", Dimension::text, "", 0, 0, true, true, "", "", "", Source::assumed, "CSV file of the recoil force history: a header t_s,F_N, then rows of time from the shot (s, increasing, the first >= 0) and the force along the barrel pushing the trunnion rearward (N; negative pulls it forward, as a muzzle brake's or the counter-recoil's); joined by straight lines, zero before the first row and after the last; a relative path is taken from the directory of the configuration file that gives it",
+          "", "firing.history=file"},
   KeySpec{"firing.impulse", Dimension::impulse, "24 kN s", 100, 1e6, true, true, "", "", "", Source::assumed, "impulse of the recoil force (ESTIMATE: the momentum of a 120 mm round's projectile and propellant gases)",
-          "100 N s (about a 20 mm round's momentum) to 1 MN s"},
+          "100 N s (about a 20 mm round's momentum) to 1 MN s", "firing.history=half_sine"},
   KeySpec{"firing.duration", Dimension::time, "0.12 s", 1e-3, 10, true, true, "", "", "", Source::assumed, "duration of the half-sine recoil force (ESTIMATE: the recoil stroke's time)",
-          "1 ms to 10 s"},
+          "1 ms to 10 s", "firing.history=half_sine"},
   KeySpec{"firing.trunnion_position", Dimension::length, "0.3 m", -20, 20, true, true, "", "", "", Source::assumed, "trunnion from the CG, positive forward",
           "within 20 m of the CG"},
   KeySpec{"firing.trunnion_height", Dimension::length, "1.2 m", -10, 10, true, true, "", "", "", Source::assumed, "trunnion above the CG",
@@ -305,8 +308,7 @@ reference_deflection = "20 mm"
 damping = "20 kN s/m"
 
 [firing]
-impulse = "24 kN s"
-duration = "0.12 s"
+history = "half_sine"
 trunnion_position = "0.3 m"
 trunnion_height = "1.2 m"
 elevation = "0 deg"
@@ -1148,6 +1150,7 @@ UnitParams Config::resolve() const {
     if ((sec != "vehicle" && sec != "stops" && sec != "firing" && sec != "ride") || !r.has(k.key)) continue;
     if (k.dim == Dimension::choice) (void)r.choice(k.key);
     else if (k.dim == Dimension::length_list) (void)r.lengths(k.key);
+    else if (k.dim == Dimension::text) (void)r.text(k.key);
     else (void)r.number(k.key);
   }
   check_travel(p);
@@ -1199,8 +1202,10 @@ VehicleConfig Config::resolve_vehicle() const {
   st.reference_deflection_m = r.number("stops.reference_deflection");
   st.damping_N_s_m = r.number("stops.damping");
   FiringParams& f = c.firing;
+  f.history = r.choice("firing.history") == "file" ? RecoilHistoryKind::file : RecoilHistoryKind::half_sine;
   f.impulse_N_s = r.number("firing.impulse");
   f.duration_s = r.number("firing.duration");
+  if (f.history == RecoilHistoryKind::file) f.file = r.text("firing.file");
   f.trunnion_position_m = r.number("firing.trunnion_position");
   f.trunnion_height_m = r.number("firing.trunnion_height");
   f.elevation_rad = r.number("firing.elevation");

@@ -449,7 +449,7 @@ StudyResult fire_study(const VehicleConfig& c, double duration) {
   double peak_acc = 0;
   const double th0 = r.equilibrium[vehicle::kPitch];
   for (std::size_t i = 0; i < r.t_s.size(); ++i) {
-    std::vector<Cell> row{r.t_s[i], vehicle::recoil_force_N(c.firing, r.t_s[i]), r.driver_acceleration_m_s2[i],
+    std::vector<Cell> row{r.t_s[i], v.recoil.at(r.t_s[i]), r.driver_acceleration_m_s2[i],
                           r.heave_m[i], r.pitch_rad[i], r.pitch_rate_rad_s[i]};
     for (std::size_t j = 0; j < v.stations; ++j) {
       row.emplace_back(r.W_D_m[j][i]);
@@ -471,8 +471,10 @@ StudyResult fire_study(const VehicleConfig& c, double duration) {
   }
   json& s = out.summary;
   s["vehicle"] = vehicle_json(v);
-  s["impulse_N_s"] = c.firing.impulse_N_s;
-  s["recoil_duration_s"] = c.firing.duration_s;
+  s["recoil_history"] = v.recoil.source();
+  s["impulse_N_s"] = v.recoil.impulse_N_s();
+  s["recoil_duration_s"] = v.recoil.end_s();
+  s["recoil_peak_N"] = v.recoil.peak_N();
   s["duration_s"] = duration;
   s["pitch_peak_rad"] = peak_pitch;
   s["pitch_peak_deg"] = peak_pitch * 180.0 / kPi;

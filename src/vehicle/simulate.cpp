@@ -125,7 +125,7 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
   if (max_step <= 0.0) {
     max_step = std::numeric_limits<double>::infinity();
     if (ex.profile != nullptr && ex.speed_m_s > 0.0) max_step = 0.05 / ex.speed_m_s;
-    if (ex.firing) max_step = std::min(max_step, 0.1 * v.config.firing.duration_s);
+    if (ex.firing) max_step = std::min(max_step, v.recoil.max_step_s());
     if (!std::isfinite(max_step)) max_step = 0.01;
   }
   io.max_step_s = max_step;

@@ -34,6 +34,7 @@ VehicleModel make_vehicle(const VehicleConfig& c) {
   VehicleModel v;
   v.config = c;
   v.unit = make_hydraulic_model(make_unit(c.unit));
+  v.recoil = RecoilForce(c.firing);
   v.stations = c.vehicle.stations_m.size();
   if (v.stations == 0) throw InputError("vehicle.stations: must list at least one station");
   for (std::size_t j = 0; j < v.stations; ++j) {
@@ -69,12 +70,6 @@ GroundPoint ground_at(const VehicleModel& v, const Excitation& ex, std::size_t j
   const double x = ex.start_x_m + ex.speed_m_s * t + x_j * std::cos(theta);
   const terrain::Profile::Contact c = ex.profile->contact(x, v.config.vehicle.contact_length_m);
   return {c.height_m, c.slope * (ex.speed_m_s - x_j * std::sin(theta) * theta_rate)};
-}
-
-double recoil_force_N(const FiringParams& f, double t) {
-  if (!(t >= 0.0 && t <= f.duration_s)) return 0.0;
-  // Half-sine of impulse J over T: F = (pi J / (2 T)) sin(pi t / T).
-  return 0.5 * kPi * f.impulse_N_s / f.duration_s * std::sin(kPi * t / f.duration_s);
 }
 
 StopForce stop_force(const VehicleModel& v, double W, double W_dot) {
@@ -159,7 +154,7 @@ void evaluate(const VehicleModel& v, const Excitation& ex, double t, std::span<c
     moment += v.sides * F * x * c;
   }
   // The recoil along the barrel (elevation above the hull's horizontal) at the trunnion.
-  out.recoil_force_N = ex.firing ? recoil_force_N(v.config.firing, t) : 0.0;
+  out.recoil_force_N = ex.firing ? v.recoil.at(t) : 0.0;
   out.recoil_power_W = 0.0;
   if (out.recoil_force_N != 0.0) {
     const FiringParams& f = v.config.firing;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "isusim/config/params.h"
@@ -41,10 +42,18 @@ struct StopParams {
   double damping_N_s_m = 0;          ///< c, scaled by min(1, d / d_r)
 };
 
+/// The recoil force's history: a half-sine or a file.
+enum class RecoilHistoryKind {
+  half_sine,  ///< of firing.impulse over firing.duration
+  file,       ///< firing.file, a CSV t_s,F_N joined by straight lines
+};
+
 /// The gun's recoil force on the hull.
 struct FiringParams {
+  RecoilHistoryKind history = RecoilHistoryKind::half_sine;
   double impulse_N_s = 0;            ///< of the half-sine force history
   double duration_s = 0;             ///< of the half-sine
+  std::string file;                  ///< the force history (history = file)
   double trunnion_position_m = 0;    ///< from the CG, positive forward
   double trunnion_height_m = 0;      ///< above the CG
   double elevation_rad = 0;          ///< barrel above the hull's horizontal

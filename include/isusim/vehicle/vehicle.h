@@ -26,6 +26,7 @@
 #include "isusim/config/vehicle_params.h"
 #include "isusim/terrain/profile.h"
 #include "isusim/transient/hydraulic_model.h"
+#include "isusim/vehicle/recoil.h"
 
 namespace isusim::vehicle {
 
@@ -43,6 +44,7 @@ struct VehicleModel {
   std::size_t size = 0;             ///< of the ODE state
   double full_jounce_m = 0;
   double full_rebound_m = 0;
+  RecoilForce recoil;               ///< the gun's force history ([firing])
   bool isu() const { return config.vehicle.unit_model == UnitModelKind::isu; }
 };
 
@@ -78,8 +80,6 @@ struct GroundPoint {
 GroundPoint ground_at(const VehicleModel& v, const Excitation& ex, std::size_t j, double t_s, double theta_rad,
                       double theta_rate_rad_s);
 
-/// The recoil force (half-sine of the impulse over the duration), N, >= 0.
-double recoil_force_N(const FiringParams& f, double t_s);
 
 /// The elastomer stop's force on the wheel displacement W (positive pushes
 /// the wheel down and the hull up, as F_w), its elastic energy and whether
