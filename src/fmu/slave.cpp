@@ -120,6 +120,7 @@ void Slave::exit_initialization() {
   const auto scales = state_scales(*model);
   for (std::size_t i = 0; i < n; ++i) io.absolute_tolerances.push_back(params.simulation.absolute_tolerance * scales[i]);
   io.root_count = kUnitRootCount;
+  io.small_vector_kernels = true;  // as isusim transient: the same steps
   auto integrator = std::make_unique<Integrator>(*drive, io, state_.t_s, y);
 
   model_ = std::move(model);

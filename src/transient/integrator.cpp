@@ -187,6 +187,101 @@ int jacobian_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void*
   }
 }
 
+// The serial vector operations CVODE calls most, as plain loops. Each gives
+// the bits of SUNDIALS' serial kernel: that kernel picks a formula by the
+// coefficients (y + a x, x - y, a x + y, ...), and all of them round like
+// a x + b y except a (x + y) for a = b and a (x - y) for a = -b (|a| != 1),
+// which are kept; the fused combinations accumulate in the same order.
+namespace kernels {
+
+void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  const sunrealtype* yd = NV_DATA_S(y);
+  sunrealtype* zd = NV_DATA_S(z);
+  const bool unit = a == 1.0 || a == -1.0;
+  if (a == b && !unit) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
+  } else if (a == -b && !unit) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
+  } else {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  }
+}
+
+void scale(sunrealtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+}
+
+void constant(sunrealtype c, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c;
+}
+
+sunrealtype wrms_norm(N_Vector x, N_Vector w) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  const sunrealtype* wd = NV_DATA_S(w);
+  sunrealtype sum = 0.0;
+  for (sunindextype i = 0; i < n; ++i) {
+    const sunrealtype p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return std::sqrt(sum / static_cast<sunrealtype>(n));
+}
+
+int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
+  if (nvec < 1) return -1;
+  if (nvec == 1) {
+    scale(c[0], X[0], z);
+    return 0;
+  }
+  if (nvec == 2) {
+    linear_sum(c[0], X[0], c[1], X[1], z);
+    return 0;
+  }
+  const sunindextype n = NV_LENGTH_S(z);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) {
+    sunrealtype acc = c[0] * NV_DATA_S(X[0])[j];
+    for (int i = 1; i < nvec; ++i) acc += c[i] * NV_DATA_S(X[i])[j];
+    zd[j] = acc;
+  }
+  return 0;
+}
+
+int scale_add_multi(int nvec, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+  if (nvec < 1) return -1;
+  if (nvec == 1) {
+    linear_sum(a[0], x, 1.0, Y[0], Z[0]);
+    return 0;
+  }
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  for (int i = 0; i < nvec; ++i) {
+    const sunrealtype* yd = NV_DATA_S(Y[i]);
+    sunrealtype* zd = NV_DATA_S(Z[i]);
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a[i] * xd[j] + yd[j];
+  }
+  return 0;
+}
+
+// On v's operations table, which the vectors cloned from it (CVODE's) copy.
+void install(N_Vector v) {
+  v->ops->nvlinearsum = linear_sum;
+  v->ops->nvscale = scale;
+  v->ops->nvconst = constant;
+  v->ops->nvwrmsnorm = wrms_norm;
+  v->ops->nvlinearcombination = linear_combination;
+  v->ops->nvscaleaddmulti = scale_add_multi;
+}
+
+}  // namespace kernels
+
 void error_handler(int /*code*/, const char* module, const char* function, char* msg, void* user_data) {
   impl_of(user_data).message = fmt::format("({} {}: {})", module, function, msg);
 }
@@ -228,6 +323,7 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     throw NumericalError("time integration: cannot allocate the vectors");
   }
   N_VEnableFusedOps_Serial(m.y, 1);  // fewer calls per step for a small system
+  if (options.small_vector_kernels) kernels::install(m.y);
   std::copy(y0.begin(), y0.end(), m.view(m.y).begin());
   std::copy(options.absolute_tolerances.begin(), options.absolute_tolerances.end(), m.view(m.abstol).begin());
   m.cvode = CVodeCreate(CV_BDF, m.context);

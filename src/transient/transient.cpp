@@ -106,6 +106,7 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   for (std::size_t i = 0; i < n; ++i) io.absolute_tolerances.push_back(p.simulation.absolute_tolerance * scales[i]);
   io.max_step_s = motion.max_step_s();
   io.root_count = kUnitRootCount;
+  io.small_vector_kernels = true;
 
   // The motion on its smooth piece from `piece_start` on: a linearly interpolated
   // file has a kink at each sample, where the integration restarts (the

@@ -150,6 +150,54 @@ TEST(Integrator, RestoredSnapshotContinuesBitForBit) {
   EXPECT_EQ(events_c, events_a);
 }
 
+// SUNDIALS' serial kernels are the reference: with the plain loops the
+// integration takes the same steps and gives the same bits, events,
+// restarts and dense output included.
+TEST(Integrator, SmallVectorKernelsGiveTheSameBits) {
+  struct Record {
+    std::vector<double> t, y0, y1, mid;
+    long steps = 0, rhs = 0;
+  };
+  const auto run = [](bool kernels) {
+    Oscillator sys(2.0 * kPi);
+    IntegratorOptions o = options(1e-8, 2, 1e-10, 1);
+    o.small_vector_kernels = kernels;
+    const std::vector<double> y0{0.3, 1.0};
+    Integrator integ(sys, o, 0.0, y0);
+    Record r;
+    std::vector<double> mid(2);
+    int roots = 0;
+    while (integ.time() < 3.0) {
+      const double t_start = integ.time();
+      const StepEnd e = integ.step(3.0);
+      r.t.push_back(integ.time());
+      r.y0.push_back(integ.state()[0]);
+      r.y1.push_back(integ.state()[1]);
+      integ.interpolate(0.5 * (t_start + integ.time()), mid);
+      r.mid.push_back(mid[0]);
+      if (e == StepEnd::root && ++roots % 2 == 0) {
+        const std::vector<double> y(integ.state().begin(), integ.state().end());
+        integ.restart(y);
+      }
+    }
+    r.steps = integ.steps();
+    r.rhs = integ.rhs_evaluations();
+    return r;
+  };
+  const Record plain = run(false);
+  const Record fast = run(true);
+  ASSERT_EQ(plain.t.size(), fast.t.size());
+  EXPECT_GT(plain.t.size(), 100u);
+  EXPECT_EQ(plain.steps, fast.steps);
+  EXPECT_EQ(plain.rhs, fast.rhs);
+  for (std::size_t i = 0; i < plain.t.size(); ++i) {
+    ASSERT_EQ(plain.t[i], fast.t[i]) << i;
+    ASSERT_EQ(plain.y0[i], fast.y0[i]) << i;
+    ASSERT_EQ(plain.y1[i], fast.y1[i]) << i;
+    ASSERT_EQ(plain.mid[i], fast.mid[i]) << i;
+  }
+}
+
 TEST(Integrator, IndependentInstancesDoNotInterfere) {
   Oscillator s1(1.0);
   Oscillator s2(5.0);

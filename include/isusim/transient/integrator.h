@@ -64,6 +64,12 @@ struct IntegratorOptions {
   /// (integrals of f's components that f does not read), whose Jacobian
   /// columns are zero and are not differenced. 0: all.
   std::size_t coupled_states = 0;
+  /// The serial vectors' hottest operations (linear sums, scaling, weighted
+  /// norms, the fused combinations) as plain loops instead of SUNDIALS'
+  /// dispatching kernels: the same arithmetic case by case, so the same bits
+  /// and the same steps (a test compares), at a fraction of the instructions
+  /// for a system of a few states.
+  bool small_vector_kernels = false;
 };
 
 /// The complete solver-visible state at a point: restore() continues from it.
