@@ -194,6 +194,19 @@ int jacobian_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void*
 // which are kept; the fused combinations accumulate in the same order.
 namespace kernels {
 
+// f(i) for i < n, straight-line code for the small sizes the time-domain unit
+// has (the vectoriser's alias checks and remainder loops cost more than two
+// components take).
+template <class F>
+inline void each(sunindextype n, F&& f) {
+  switch (n) {
+    case 2: f(0); f(1); return;
+    case 3: f(0); f(1); f(2); return;
+    default:
+      for (sunindextype i = 0; i < n; ++i) f(i);
+  }
+}
+
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(x);
   const sunrealtype* xd = NV_DATA_S(x);
@@ -201,11 +214,11 @@ void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z
   sunrealtype* zd = NV_DATA_S(z);
   const bool unit = a == 1.0 || a == -1.0;
   if (a == b && !unit) {
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
+    each(n, [&](sunindextype i) { zd[i] = a * (xd[i] + yd[i]); });
   } else if (a == -b && !unit) {
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
+    each(n, [&](sunindextype i) { zd[i] = a * (xd[i] - yd[i]); });
   } else {
-    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+    each(n, [&](sunindextype i) { zd[i] = a * xd[i] + b * yd[i]; });
   }
 }
 
@@ -213,13 +226,13 @@ void scale(sunrealtype c, N_Vector x, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(x);
   const sunrealtype* xd = NV_DATA_S(x);
   sunrealtype* zd = NV_DATA_S(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+  each(n, [&](sunindextype i) { zd[i] = c * xd[i]; });
 }
 
 void constant(sunrealtype c, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
   sunrealtype* zd = NV_DATA_S(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = c;
+  each(n, [&](sunindextype i) { zd[i] = c; });
 }
 
 sunrealtype wrms_norm(N_Vector x, N_Vector w) {
@@ -227,10 +240,10 @@ sunrealtype wrms_norm(N_Vector x, N_Vector w) {
   const sunrealtype* xd = NV_DATA_S(x);
   const sunrealtype* wd = NV_DATA_S(w);
   sunrealtype sum = 0.0;
-  for (sunindextype i = 0; i < n; ++i) {
+  each(n, [&](sunindextype i) {
     const sunrealtype p = xd[i] * wd[i];
     sum += p * p;
-  }
+  });
   return std::sqrt(sum / static_cast<sunrealtype>(n));
 }
 
@@ -246,11 +259,11 @@ int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
   }
   const sunindextype n = NV_LENGTH_S(z);
   sunrealtype* zd = NV_DATA_S(z);
-  for (sunindextype j = 0; j < n; ++j) {
+  each(n, [&](sunindextype j) {
     sunrealtype acc = c[0] * NV_DATA_S(X[0])[j];
     for (int i = 1; i < nvec; ++i) acc += c[i] * NV_DATA_S(X[i])[j];
     zd[j] = acc;
-  }
+  });
   return 0;
 }
 
@@ -265,7 +278,7 @@ int scale_add_multi(int nvec, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector*
   for (int i = 0; i < nvec; ++i) {
     const sunrealtype* yd = NV_DATA_S(Y[i]);
     sunrealtype* zd = NV_DATA_S(Z[i]);
-    for (sunindextype j = 0; j < n; ++j) zd[j] = a[i] * xd[j] + yd[j];
+    each(n, [&](sunindextype j) { zd[j] = a[i] * xd[j] + yd[j]; });
   }
   return 0;
 }
