@@ -78,3 +78,4 @@ target_compile_definitions(test_fmu PRIVATE ISUSIM_SOURCE_DIR="${CMAKE_SOURCE_DI
 set_tests_properties(${test_fmu_TESTS} PROPERTIES TIMEOUT 300)
 isusim_add_test(vehicle/test_vehicle)
 isusim_add_test(vehicle/test_vehicle_linear)
+isusim_add_test(vehicle/test_ride_plan)

@@ -2,8 +2,10 @@
 paper's studies), ``python3 -m isusim plot DIR`` (the figures of a run of
 ``isusim``; what ``isusim ... --plot`` runs), ``python3 -m isusim motions
 --out DIR`` (the bump and random-road motion files, python/isusim/road.py) and
-``python3 -m isusim sweep|tolerance ... --scheduler tcp://HOST:8786|local:N``
-(``isusim sweep`` and ``isusim tolerance`` on a Dask cluster, docs/distributed.md)."""
+``python3 -m isusim sweep|tolerance|ride-limit ... --scheduler tcp://HOST:8786|local:N``
+and ``python3 -m isusim ride COURSE ... --scheduler ...`` (``isusim sweep``,
+``tolerance``, ``ride`` and ``ride-limit`` on a Dask cluster,
+docs/distributed.md; ``ride`` without them: the ride report)."""
 
 from __future__ import annotations
 
@@ -27,15 +29,17 @@ def main(argv=None) -> int:
     mo.add_argument("--out", default="examples/motions", help="output folder (default: examples/motions)")
     mo.add_argument("--seed", type=int, default=14, help="seed of the random road (default: 14)")
     rd = sub.add_parser("ride", help="the vehicle's ride studies (docs/model.md §14) -> DIR/report.html")
-    rd.add_argument("--out", default="ride-out", help="output folder (default: ride-out)")
+    rd.add_argument("-o", "--out", default=None, help="output folder (default: ride-out; with --scheduler: out)")
     rd.add_argument("-c", "--config", action="append", default=[], help="TOML file(s) merged over the built-in configuration")
     rd.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override one key (repeatable)")
     rd.add_argument("--threads", type=int, default=None, help="threads of the runs (default: all cores)")
     rd.add_argument("--quick", action="store_true", help="short courses and few runs (a smoke test of the report)")
     from isusim import distributed
 
+    distributed.add_ride_arguments(rd)
     distributed.add_sweep_parser(sub)
     distributed.add_tolerance_parser(sub)
+    distributed.add_ride_limit_parser(sub)
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     if args.command == "plot":
@@ -44,6 +48,14 @@ def main(argv=None) -> int:
         return distributed.run_sweep_command(args, argv)
     if args.command == "tolerance":
         return distributed.run_tolerance_command(args, argv)
+    if args.command == "ride-limit":
+        return distributed.run_ride_limit_command(args, argv)
+    if args.command == "ride":
+        status = _ride_mode(args)
+        if status is not None:
+            return status
+        if args.scheduler:
+            return distributed.run_ride_command(args, argv)
     if args.command == "motions":
         from isusim import road
 
@@ -82,6 +94,38 @@ def main(argv=None) -> int:
           f"corner ({d.corner_Hz:.3g} Hz; {d.stiffness_low_N_m / 1e3:.1f} -> {d.stiffness_top_N_m / 1e3:.0f} kN/m)")
     print(f"paper: {out['elapsed_s']:.2f} s; report: {out['report']}")
     return 0
+
+
+def _ride_mode(args):
+    """None if the arguments of `ride` are those of the report (no COURSE, no
+    --scheduler) or of the ride study on a cluster (COURSE and --scheduler), else
+    the exit status 2 of a mixture, said on stderr."""
+    study_only = [o for o, v in (("--speeds", args.speeds != "10km/h:60km/h:11"), ("--record", args.record),
+                                 ("--length", args.length), ("--seed", args.seed), ("--spacing", args.spacing),
+                                 ("--run-up", args.run_up), ("--detrend-length", args.detrend_length),
+                                 ("--max-gap", args.max_gap), ("--json", args.json), ("--plot", args.plot),
+                                 ("--chunk-size", args.chunk_size is not None), ("--resume", args.resume)) if v]
+    problem = None
+    if args.scheduler:
+        if not args.course:
+            problem = "--scheduler: give the COURSE of the ride study, e.g. iso8608:D"
+        elif args.quick or args.threads is not None:
+            problem = f"{'--quick' if args.quick else '--threads'}: an option of the ride report, not of the ride " \
+                      "study on a cluster (its workers are the cluster's)"
+        else:
+            if args.out is None:
+                args.out = "out"
+            return None
+    elif args.course or study_only:
+        what = f"COURSE {args.course}" if args.course else study_only[0]
+        problem = f"{what}: the ride study runs on a cluster with --scheduler tcp://HOST:8786|local:N (on this " \
+                  "machine alone: isusim ride COURSE); without them, python3 -m isusim ride writes the ride report"
+    if problem:
+        print(f"isusim: error: {problem}", file=sys.stderr)
+        return 2
+    if args.out is None:
+        args.out = "ride-out"
+    return None
 
 
 def _plot(out_dir: str) -> int:

@@ -5,7 +5,13 @@
 // Messages name the Python arguments (`length`, `dt_s`), not options.
 #include <pybind11/complex.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <exception>
+#include <map>
+#include <memory>
+#include <sstream>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -22,6 +28,7 @@
 #include "isusim/studies/vehicle_study.h"
 #include "isusim/terrain/course.h"
 #include "isusim/terrain/profile.h"
+#include "isusim/terrain/profile_csv.h"
 
 namespace isusim::python {
 
@@ -68,6 +75,59 @@ std::vector<double> values_of(const std::variant<std::string, std::vector<Quanti
   return out;
 }
 
+// A ride or ride-limit study computed run by run (isusim.distributed): the
+// plan, checked as the command checks it, and the runs gathered in order.
+struct RidePlanHandle {
+  isusim::RidePlan plan;
+  std::vector<isusim::RideMetrics> runs;
+};
+
+// Where the options were given, for messages: the command line's names or the Python call's.
+terrain::CourseOptions::Names course_names(bool cli) {
+  if (cli) return {};
+  return {"length", "seed", "spacing", "run_up", "detrend_length", "max_gap"};
+}
+
+terrain::CourseOptionText course_text(const std::map<std::string, std::string>& options) {
+  terrain::CourseOptionText t;
+  for (const auto& [key, value] : options) {
+    if (key == "length") t.length = value;
+    else if (key == "seed") t.seed = value;
+    else if (key == "spacing") t.spacing = value;
+    else if (key == "run_up") t.run_up = value;
+    else if (key == "detrend_length") t.detrend_length = value;
+    else if (key == "max_gap") t.max_gap = value;
+    else throw InputError(fmt::format("course option {}: not one of length, seed, spacing, run_up, detrend_length, "
+                                      "max_gap", key));
+  }
+  return t;
+}
+
+py::bytes values_bytes(const std::vector<double>& v) {
+  return py::bytes(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+}
+
+std::vector<double> bytes_values(const py::bytes& b) {
+  const std::string_view data(b);
+  if (data.size() % sizeof(double) != 0) throw InputError("ride runs: not a whole number of doubles");
+  std::vector<double> v(data.size() / sizeof(double));
+  std::memcpy(v.data(), data.data(), data.size());
+  return v;
+}
+
+// The error of a run as (kind, message): kind "input", "numerical" or "internal".
+py::tuple run_error(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const InputError& x) {
+    return py::make_tuple("input", std::string(x.what()));
+  } catch (const isusim::NumericalError& x) {
+    return py::make_tuple("numerical", std::string(x.what()));
+  } catch (const std::exception& x) {
+    return py::make_tuple("internal", std::string(x.what()));
+  }
+}
+
 int threads_of(std::optional<int> threads) {
   const int n = threads ? *threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   check_count(n, 1, 1024, "threads");
@@ -102,6 +162,145 @@ void bind_vehicle(py::module_& m) {
         },
         py::arg("config"), py::arg("course"), py::arg("speeds"), py::arg("length") = py::none(), py::arg("seed") = 1,
         py::arg("threads") = py::none(), py::arg("record") = py::none());
+  // The distributed ride and ride-limit (isusim.distributed): a plan checked
+  // once as the command line checks it, from the options' text; its runs
+  // computed in chunks (in the workers), gathered in order and assembled into
+  // the files of `isusim ride` / `isusim ride-limit` by the same code.
+  py::class_<RidePlanHandle>(m, "_RidePlan")
+      .def(py::init([](const Config& c, const std::string& kind, const std::string& course, const std::string& rms,
+                       const std::string& speeds, const std::map<std::string, std::string>& options,
+                       const std::string& record, std::optional<std::string> file_text, bool cli) {
+             const isusim::VehicleConfig vc = c.resolve_vehicle();
+             terrain::CourseOptions o = terrain::parse_course_options(course_text(options), course_names(cli));
+             const std::string speeds_name = cli ? "--speeds" : "speeds";
+             auto h = std::make_unique<RidePlanHandle>();
+             if (kind == "ride") {
+               terrain::CourseSpec spec = terrain::parse_course(course, cli ? "COURSE" : "ride(course)");
+               if (!o.length_m && spec.kind != terrain::CourseKind::file) o.length_m = 500.0;
+               if (spec.kind == terrain::CourseKind::file) {
+                 // Read here once: the workers build the course from the text, not the path.
+                 spec.file_text = file_text ? *file_text : terrain::read_profile_text(spec.path);
+               }
+               const terrain::Course k = terrain::make_course(spec, o);
+               const std::vector<double> v = isusim::parse_quantity_range(speeds, Dimension::velocity, speeds_name);
+               std::optional<double> rec;
+               if (!record.empty()) {
+                 rec = isusim::units::parse_quantity(record, Dimension::velocity, cli ? "--record" : "record");
+               }
+               h->plan = isusim::ride_plan(vc, k, v, rec);
+             } else if (kind == "ride-limit") {
+               if (!o.length_m) o.length_m = 500.0;
+               const std::vector<double> r = isusim::parse_quantity_range(rms, Dimension::length, cli ? "--rms" : "rms");
+               const std::vector<double> v = isusim::parse_quantity_range(speeds, Dimension::velocity, speeds_name);
+               h->plan = isusim::ride_limit_plan(vc, r, v, o);
+             } else {
+               throw InputError(fmt::format("ride plan: kind {}: ride or ride-limit", kind));
+             }
+             return h;
+           }),
+           py::arg("config"), py::arg("kind"), py::arg("course"), py::arg("rms"), py::arg("speeds"),
+           py::arg("options"), py::arg("record"), py::arg("file_text") = py::none(), py::arg("cli") = true,
+           "kind \"ride\" (course, speeds, record) or \"ride-limit\" (rms, speeds); the options' text as given "
+           "(keys length, seed, spacing, run_up, detrend_length, max_gap); `cli`: messages name the command line's "
+           "options, else the Python arguments.")
+      .def_property_readonly("runs", [](const RidePlanHandle& h) { return h.plan.runs(); })
+      .def_property_readonly("gathered", [](const RidePlanHandle& h) { return h.runs.size(); })
+      .def_property_readonly("stations", [](const RidePlanHandle& h) { return h.plan.model.stations; })
+      .def_property_readonly("has_record", [](const RidePlanHandle& h) { return h.plan.record_speed_m_s.has_value(); })
+      .def_property_readonly("file_text",
+                             [](const RidePlanHandle& h) -> std::optional<std::string> {
+                               return h.plan.courses.front().spec.file_text;
+                             },
+                             "The profile file's text of a file course (what the workers build it from), else None.")
+      .def("chunk",
+           [](const RidePlanHandle& h, std::size_t first, std::size_t count) {
+             if (first > h.plan.runs() || count > h.plan.runs() - first) {
+               throw InputError(fmt::format("ride runs {} to {}: the plan has {}", first, first + count, h.plan.runs()));
+             }
+             std::vector<double> values;
+             std::vector<std::exception_ptr> errors(count);
+             {
+               py::gil_scoped_release release;
+               const std::size_t per_run = isusim::kRideScalars + isusim::kStationValues * h.plan.model.stations;
+               for (std::size_t i = 0; i < count; ++i) {
+                 std::vector<double> v(per_run, 0.0);
+                 try {
+                   v = isusim::ride_metrics_values(h.plan.run(first + i));
+                 } catch (...) {
+                   errors[i] = std::current_exception();
+                 }
+                 values.insert(values.end(), v.begin(), v.end());
+               }
+             }
+             py::list errs;
+             for (const auto& e : errors) errs.append(e ? run_error(e) : py::make_tuple("", ""));
+             return py::make_tuple(values_bytes(values), errs);
+           },
+           py::arg("first"), py::arg("count"),
+           "Runs [first, first + count): (their metrics as doubles in this machine's byte order, run by run; "
+           "[(kind, message)] of each run, (\"\", \"\") if it ran, kind \"input\", \"numerical\" or \"internal\").")
+      .def("record",
+           [](const RidePlanHandle& h) {
+             std::pair<isusim::RideMetrics, Table> r;
+             std::string text;
+             {
+               py::gil_scoped_release release;
+               r = isusim::ride_record(h.plan);
+               std::ostringstream csv;
+               r.second.write_csv(csv);
+               text = csv.str();
+             }
+             return py::make_tuple(values_bytes(isusim::ride_metrics_values(r.first)), py::bytes(text));
+           },
+           "The run at the record speed: (its metrics as chunk() gives them, record.csv as bytes).")
+      .def("add",
+           [](RidePlanHandle& h, const py::bytes& values) {
+             const std::vector<double> v = bytes_values(values);
+             const std::size_t per_run = isusim::kRideScalars + isusim::kStationValues * h.plan.model.stations;
+             if (v.size() % per_run != 0 || h.runs.size() + v.size() / per_run > h.plan.runs()) {
+               throw InputError(fmt::format("ride runs: {} values are not whole runs of {} values within the plan's {}",
+                                            v.size(), per_run, h.plan.runs()));
+             }
+             for (std::size_t k = 0; k < v.size(); k += per_run) {
+               const std::vector<double> one(v.begin() + static_cast<std::ptrdiff_t>(k),
+                                             v.begin() + static_cast<std::ptrdiff_t>(k + per_run));
+               h.runs.push_back(isusim::ride_metrics_from_values(one, h.plan.model.stations));
+             }
+           },
+           py::arg("values"), "Gathers the next runs (the values chunk() returned for runs that ran).")
+      .def("files",
+           [](const RidePlanHandle& h, std::optional<py::bytes> record_values, std::optional<py::bytes> record_csv) {
+             if (h.runs.size() != h.plan.runs()) {
+               throw InputError(fmt::format("ride runs: {} of {} gathered", h.runs.size(), h.plan.runs()));
+             }
+             if (h.plan.record_speed_m_s.has_value() != record_values.has_value() || !record_values != !record_csv) {
+               throw InputError("ride runs: give the record run's values and record.csv exactly when the plan records");
+             }
+             std::optional<std::pair<isusim::RideMetrics, Table>> record;
+             if (record_values) {
+               record.emplace(isusim::ride_metrics_from_values(bytes_values(*record_values), h.plan.model.stations),
+                              Table{});
+             }
+             const std::string command = h.plan.kind == isusim::RidePlan::Kind::ride ? "ride" : "ride-limit";
+             std::vector<std::pair<std::string, std::string>> files;
+             std::string summary;
+             {
+               py::gil_scoped_release release;
+               StudyResult r = isusim::ride_plan_result(h.plan, h.runs, std::move(record));
+               // The record's table was computed in a worker: its text as written there.
+               const bool recorded = r.tables.erase("record") > 0;
+               files = isusim::result_files(command, r);
+               if (recorded) {  // in the tables' order, as result_files puts them
+                 const auto at = std::find_if(files.begin(), files.end(),
+                                              [](const auto& f) { return f.first > std::string("record.csv"); });
+                 files.insert(at, {"record.csv", std::string(*record_csv)});
+               }
+               summary = r.summary.dump();
+             }
+             return py::make_tuple(files, summary);
+           },
+           py::arg("record_values") = py::none(), py::arg("record_csv") = py::none(),
+           "The files of `isusim ride` / `isusim ride-limit` from every run gathered: ([(name, text)], summary JSON).");
   m.def("vehicle_modes",
         [](const Config& c) {
           const isusim::VehicleConfig vc = c.resolve_vehicle();

@@ -176,15 +176,87 @@ RideMetrics ride_run(const VehicleModel& v, const terrain::Course& course, doubl
   return m;
 }
 
-StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, const std::vector<double>& speeds,
-                       int threads, std::optional<double> record_speed, const StudyProgress& progress) {
+RidePlan ride_plan(const VehicleConfig& c, terrain::Course course, const std::vector<double>& speeds,
+                   std::optional<double> record_speed) {
   check_speeds(speeds);
   if (record_speed) check_speeds({*record_speed}, "--record");
-  const VehicleModel v = vehicle::make_vehicle(c);
-  std::vector<RideMetrics> rows(speeds.size());
-  parallel_for(
-      speeds.size(), threads, [&](std::size_t i) { rows[i] = ride_run(v, course, speeds[i]); }, progress,
-      [&](std::size_t i) { return fmt::format("{}: {:.3g} W", speed_text(speeds[i]), rows[i].absorbed_power_W); });
+  RidePlan plan;
+  plan.kind = RidePlan::Kind::ride;
+  plan.model = vehicle::make_vehicle(c);
+  plan.courses.push_back(std::move(course));
+  plan.speeds_m_s = speeds;
+  plan.record_speed_m_s = record_speed;
+  plan.options = plan.courses.front().options;
+  return plan;
+}
+
+RidePlan ride_limit_plan(const VehicleConfig& c, const std::vector<double>& rms, const std::vector<double>& speeds,
+                         const terrain::CourseOptions& options) {
+  check_speeds(speeds);
+  if (rms.empty()) throw InputError("--rms: give at least one roughness");
+  RidePlan plan;
+  plan.kind = RidePlan::Kind::ride_limit;
+  plan.model = vehicle::make_vehicle(c);
+  for (const double r : rms) {
+    terrain::CourseSpec spec;
+    spec.kind = terrain::CourseKind::rms;
+    spec.value_m = r;
+    spec.text = fmt::format("rms:{:.6g}in", r / 0.0254);
+    plan.courses.push_back(terrain::make_course(spec, options));
+  }
+  plan.rms_m = rms;
+  plan.speeds_m_s = speeds;
+  plan.options = options;
+  return plan;
+}
+
+RideMetrics RidePlan::run(std::size_t i) const {
+  return ride_run(model, courses.at(i / speeds_m_s.size()), speeds_m_s.at(i % speeds_m_s.size()));
+}
+
+std::string RidePlan::note(std::size_t i, const RideMetrics& m) const {
+  const std::string speed = speed_text(speeds_m_s[i % speeds_m_s.size()]);
+  if (kind == Kind::ride) return fmt::format("{}: {:.3g} W", speed, m.absorbed_power_W);
+  return fmt::format("{} at {}: {:.3g} W", courses[i / speeds_m_s.size()].spec.text, speed, m.absorbed_power_W);
+}
+
+std::pair<RideMetrics, Table> ride_record(const RidePlan& plan) {
+  if (plan.kind != RidePlan::Kind::ride || !plan.record_speed_m_s) {
+    throw std::logic_error("ride_record: a ride plan with a record speed");
+  }
+  const VehicleModel& v = plan.model;
+  SimulationResult r;
+  const RideMetrics m = ride_run(v, plan.courses.front(), *plan.record_speed_m_s, &r);
+  std::vector<std::string> cols{"t_s", "driver_acceleration_m_s2", "heave_m", "pitch_rad", "pitch_rate_rad_s"};
+  for (std::size_t j = 0; j < v.stations; ++j) {
+    cols.push_back(fmt::format("W_D_{}_m", j + 1));
+    cols.push_back(fmt::format("F_unit_{}_N", j + 1));
+    cols.push_back(fmt::format("F_pad_{}_N", j + 1));
+    cols.push_back(fmt::format("p_m_{}_Pa", j + 1));
+    cols.push_back(fmt::format("ground_{}_m", j + 1));
+  }
+  Table rec(cols);
+  for (std::size_t i = 0; i < r.t_s.size(); ++i) {
+    std::vector<Cell> row{r.t_s[i], r.driver_acceleration_m_s2[i], r.heave_m[i], r.pitch_rad[i],
+                          r.pitch_rate_rad_s[i]};
+    for (std::size_t j = 0; j < v.stations; ++j) {
+      row.emplace_back(r.W_D_m[j][i]);
+      row.emplace_back(r.unit_force_N[j][i]);
+      row.emplace_back(r.pad_force_N[j][i]);
+      row.emplace_back(r.main_pressure_Pa[j][i]);
+      row.emplace_back(r.ground_m[j][i]);
+    }
+    rec.add_row(std::move(row));
+  }
+  return {m, std::move(rec)};
+}
+
+namespace {
+
+StudyResult ride_result(const RidePlan& plan, const std::vector<RideMetrics>& rows,
+                        std::optional<std::pair<RideMetrics, Table>> record) {
+  const VehicleModel& v = plan.model;
+  const terrain::Course& course = plan.courses.front();
   StudyResult out;
   Table t(ride_columns());
   Table u({"speed_m_s", "station_m", "peak_pressure_Pa", "peak_unit_force_N", "travel_min_m", "travel_max_m",
@@ -216,7 +288,7 @@ StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, co
     xs.push_back(x[i]);
     Ps.push_back(P[i]);
   }
-  const double limit = c.ride.absorbed_power_limit_W;
+  const double limit = v.config.ride.absorbed_power_limit_W;
   const std::optional<double> v_limit = crossing(xs, Ps, limit);
   json& s = out.summary;
   s["course"] = course.spec.text;
@@ -240,34 +312,157 @@ StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, co
   s["rows"] = jrows;
   out.tables["ride"] = std::move(t);
   out.tables["units"] = std::move(u);
-  if (record_speed) {
-    SimulationResult r;
-    const RideMetrics m = ride_run(v, course, *record_speed, &r);
-    std::vector<std::string> cols{"t_s", "driver_acceleration_m_s2", "heave_m", "pitch_rad", "pitch_rate_rad_s"};
-    for (std::size_t j = 0; j < v.stations; ++j) {
-      cols.push_back(fmt::format("W_D_{}_m", j + 1));
-      cols.push_back(fmt::format("F_unit_{}_N", j + 1));
-      cols.push_back(fmt::format("F_pad_{}_N", j + 1));
-      cols.push_back(fmt::format("p_m_{}_Pa", j + 1));
-      cols.push_back(fmt::format("ground_{}_m", j + 1));
-    }
-    Table rec(cols);
-    for (std::size_t i = 0; i < r.t_s.size(); ++i) {
-      std::vector<Cell> row{r.t_s[i], r.driver_acceleration_m_s2[i], r.heave_m[i], r.pitch_rad[i],
-                            r.pitch_rate_rad_s[i]};
-      for (std::size_t j = 0; j < v.stations; ++j) {
-        row.emplace_back(r.W_D_m[j][i]);
-        row.emplace_back(r.unit_force_N[j][i]);
-        row.emplace_back(r.pad_force_N[j][i]);
-        row.emplace_back(r.main_pressure_Pa[j][i]);
-        row.emplace_back(r.ground_m[j][i]);
-      }
-      rec.add_row(std::move(row));
-    }
-    out.tables["record"] = std::move(rec);
-    s["record"] = ride_json(m);
+  if (record) {
+    out.tables["record"] = std::move(record->second);
+    s["record"] = ride_json(record->first);
   }
   return out;
+}
+
+StudyResult ride_limit_result(const RidePlan& plan, const std::vector<RideMetrics>& rows) {
+  const VehicleModel& v = plan.model;
+  const std::vector<double>& rms = plan.rms_m;
+  const std::vector<double>& speeds = plan.speeds_m_s;
+  const std::vector<terrain::Course>& courses = plan.courses;
+  const terrain::CourseOptions& options = plan.options;
+  StudyResult out;
+  std::vector<std::string> cols = ride_columns();
+  cols.insert(cols.begin(), "rms_m");
+  Table t(cols);
+  Table lim({"rms_m", "rms_in", "ride_limiting_speed_m_s", "ride_limit_note"});
+  json curve = json::array();
+  std::vector<double> sorted = speeds;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < rms.size(); ++k) {
+    std::vector<double> P(speeds.size());
+    for (std::size_t i = 0; i < speeds.size(); ++i) {
+      const RideMetrics& m = rows[k * speeds.size() + i];
+      std::vector<Cell> row = ride_cells(m);
+      row.insert(row.begin(), rms[k]);
+      t.add_row(std::move(row));
+    }
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      const auto it = std::find(speeds.begin(), speeds.end(), sorted[i]);
+      P[i] = rows[k * speeds.size() + static_cast<std::size_t>(it - speeds.begin())].absorbed_power_W;
+    }
+    const double limit = v.config.ride.absorbed_power_limit_W;
+    const std::optional<double> vl = crossing(sorted, P, limit);
+    const std::string note = vl ? "crossed" : P.front() >= limit ? "below the speeds run" : "above the speeds run";
+    lim.add_row({rms[k], rms[k] / 0.0254, vl ? Cell{*vl} : Cell{std::string("")}, note});
+    curve.push_back(json{{"rms_m", rms[k]},
+                         {"course", courses[k].spec.text},
+                         {"ride_limiting_speed_m_s", vl ? json(*vl) : json(nullptr)},
+                         {"ride_limit_note", note}});
+  }
+  out.summary["vehicle"] = vehicle_json(v);
+  out.summary["absorbed_power_limit_W"] = v.config.ride.absorbed_power_limit_W;
+  out.summary["course_length_m"] = courses.front().length_m;
+  out.summary["seed"] = options.seed;
+  out.summary["ride_limit"] = curve;
+  out.summary["note"] = "ride_limiting_speed_m_s is null where the absorbed power does not cross the limit within the "
+                        "speeds run (ride_limit_note: below or above the speeds run)";
+  out.tables["ride"] = std::move(t);
+  out.tables["ride_limit"] = std::move(lim);
+  return out;
+}
+
+}  // namespace
+
+StudyResult ride_plan_result(const RidePlan& plan, const std::vector<RideMetrics>& runs,
+                             std::optional<std::pair<RideMetrics, Table>> record) {
+  if (runs.size() != plan.runs()) {
+    throw std::logic_error(fmt::format("ride_plan_result: {} runs for a plan of {}", runs.size(), plan.runs()));
+  }
+  if (plan.kind == RidePlan::Kind::ride_limit) return ride_limit_result(plan, runs);
+  if (plan.record_speed_m_s && !record) record = ride_record(plan);
+  return ride_result(plan, runs, std::move(record));
+}
+
+std::vector<double> ride_metrics_values(const RideMetrics& m) {
+  std::vector<double> v{m.speed_m_s,
+                        m.absorbed_power_W,
+                        m.wk_rms_m_s2,
+                        m.vdv_m_s175,
+                        m.accel_peak_m_s2,
+                        m.pitch_rate_rms_rad_s,
+                        m.pitch_acceleration_rms_rad_s2,
+                        m.damper_power_max_W,
+                        static_cast<double>(m.stop_contacts),
+                        m.lift_off_fraction,
+                        m.energy_balance_relative,
+                        m.duration_s,
+                        static_cast<double>(m.steps),
+                        static_cast<double>(m.valve_events)};
+  for (const auto& s : m.stations) {
+    v.insert(v.end(), {s.position_m, s.peak_main_pressure_Pa, s.peak_unit_force_N, s.travel_min_m, s.travel_max_m,
+                       static_cast<double>(s.stop_contacts), static_cast<double>(s.jounce_stop_contacts),
+                       static_cast<double>(s.rebound_stop_contacts), s.damper_energy_J, s.damper_mean_power_W,
+                       s.lift_off_fraction, static_cast<double>(s.valve_events), s.cavitation ? 1.0 : 0.0,
+                       s.cavitation_time_s});
+  }
+  return v;
+}
+
+RideMetrics ride_metrics_from_values(const std::vector<double>& v, std::size_t stations) {
+  if (v.size() != kRideScalars + kStationValues * stations) {
+    throw InputError(fmt::format("ride metrics: {} values are not those of a run with {} stations ({})", v.size(),
+                                 stations, kRideScalars + kStationValues * stations));
+  }
+  const auto count = [](double x) { return static_cast<long>(x); };
+  RideMetrics m;
+  m.speed_m_s = v[0];
+  m.absorbed_power_W = v[1];
+  m.wk_rms_m_s2 = v[2];
+  m.vdv_m_s175 = v[3];
+  m.accel_peak_m_s2 = v[4];
+  m.pitch_rate_rms_rad_s = v[5];
+  m.pitch_acceleration_rms_rad_s2 = v[6];
+  m.damper_power_max_W = v[7];
+  m.stop_contacts = count(v[8]);
+  m.lift_off_fraction = v[9];
+  m.energy_balance_relative = v[10];
+  m.duration_s = v[11];
+  m.steps = count(v[12]);
+  m.valve_events = count(v[13]);
+  for (std::size_t j = 0; j < stations; ++j) {
+    const double* q = v.data() + kRideScalars + kStationValues * j;
+    vehicle::StationSummary s;
+    s.position_m = q[0];
+    s.peak_main_pressure_Pa = q[1];
+    s.peak_unit_force_N = q[2];
+    s.travel_min_m = q[3];
+    s.travel_max_m = q[4];
+    s.stop_contacts = count(q[5]);
+    s.jounce_stop_contacts = count(q[6]);
+    s.rebound_stop_contacts = count(q[7]);
+    s.damper_energy_J = q[8];
+    s.damper_mean_power_W = q[9];
+    s.lift_off_fraction = q[10];
+    s.valve_events = count(q[11]);
+    s.cavitation = q[12] != 0.0;
+    s.cavitation_time_s = q[13];
+    m.stations.push_back(s);
+  }
+  return m;
+}
+
+namespace {
+
+// Every run of the plan on `threads` threads, in run order.
+std::vector<RideMetrics> plan_runs(const RidePlan& plan, int threads, const StudyProgress& progress) {
+  std::vector<RideMetrics> rows(plan.runs());
+  parallel_for(
+      rows.size(), threads, [&](std::size_t i) { rows[i] = plan.run(i); }, progress,
+      [&](std::size_t i) { return plan.note(i, rows[i]); });
+  return rows;
+}
+
+}  // namespace
+
+StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, const std::vector<double>& speeds,
+                       int threads, std::optional<double> record_speed, const StudyProgress& progress) {
+  const RidePlan plan = ride_plan(c, course, speeds, record_speed);
+  return ride_plan_result(plan, plan_runs(plan, threads, progress));
 }
 
 StudyResult modes_study(const VehicleConfig& c) {
@@ -297,65 +492,8 @@ StudyResult modes_study(const VehicleConfig& c) {
 
 StudyResult ride_limit_study(const VehicleConfig& c, const std::vector<double>& rms, const std::vector<double>& speeds,
                              const terrain::CourseOptions& options, int threads, const StudyProgress& progress) {
-  check_speeds(speeds);
-  if (rms.empty()) throw InputError("--rms: give at least one roughness");
-  const VehicleModel v = vehicle::make_vehicle(c);
-  std::vector<terrain::Course> courses;
-  for (const double r : rms) {
-    terrain::CourseSpec spec;
-    spec.kind = terrain::CourseKind::rms;
-    spec.value_m = r;
-    spec.text = fmt::format("rms:{:.6g}in", r / 0.0254);
-    courses.push_back(terrain::make_course(spec, options));
-  }
-  const std::size_t runs = rms.size() * speeds.size();
-  std::vector<RideMetrics> rows(runs);
-  parallel_for(
-      runs, threads,
-      [&](std::size_t i) { rows[i] = ride_run(v, courses[i / speeds.size()], speeds[i % speeds.size()]); }, progress,
-      [&](std::size_t i) {
-        return fmt::format("{} at {}: {:.3g} W", courses[i / speeds.size()].spec.text,
-                           speed_text(speeds[i % speeds.size()]), rows[i].absorbed_power_W);
-      });
-  StudyResult out;
-  std::vector<std::string> cols = ride_columns();
-  cols.insert(cols.begin(), "rms_m");
-  Table t(cols);
-  Table lim({"rms_m", "rms_in", "ride_limiting_speed_m_s", "ride_limit_note"});
-  json curve = json::array();
-  std::vector<double> sorted = speeds;
-  std::sort(sorted.begin(), sorted.end());
-  for (std::size_t k = 0; k < rms.size(); ++k) {
-    std::vector<double> P(speeds.size());
-    for (std::size_t i = 0; i < speeds.size(); ++i) {
-      const RideMetrics& m = rows[k * speeds.size() + i];
-      std::vector<Cell> row = ride_cells(m);
-      row.insert(row.begin(), rms[k]);
-      t.add_row(std::move(row));
-    }
-    for (std::size_t i = 0; i < sorted.size(); ++i) {
-      const auto it = std::find(speeds.begin(), speeds.end(), sorted[i]);
-      P[i] = rows[k * speeds.size() + static_cast<std::size_t>(it - speeds.begin())].absorbed_power_W;
-    }
-    const std::optional<double> vl = crossing(sorted, P, c.ride.absorbed_power_limit_W);
-    const std::string note = vl ? "crossed" : P.front() >= c.ride.absorbed_power_limit_W ? "below the speeds run"
-                                                                                         : "above the speeds run";
-    lim.add_row({rms[k], rms[k] / 0.0254, vl ? Cell{*vl} : Cell{std::string("")}, note});
-    curve.push_back(json{{"rms_m", rms[k]},
-                         {"course", courses[k].spec.text},
-                         {"ride_limiting_speed_m_s", vl ? json(*vl) : json(nullptr)},
-                         {"ride_limit_note", note}});
-  }
-  out.summary["vehicle"] = vehicle_json(v);
-  out.summary["absorbed_power_limit_W"] = c.ride.absorbed_power_limit_W;
-  out.summary["course_length_m"] = courses.front().length_m;
-  out.summary["seed"] = options.seed;
-  out.summary["ride_limit"] = curve;
-  out.summary["note"] = "ride_limiting_speed_m_s is null where the absorbed power does not cross the limit within the "
-                        "speeds run (ride_limit_note: below or above the speeds run)";
-  out.tables["ride"] = std::move(t);
-  out.tables["ride_limit"] = std::move(lim);
-  return out;
+  const RidePlan plan = ride_limit_plan(c, rms, speeds, options);
+  return ride_plan_result(plan, plan_runs(plan, threads, progress));
 }
 
 StudyResult obstacle_study(const VehicleConfig& c, const std::vector<double>& heights,

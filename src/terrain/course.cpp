@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -160,7 +163,8 @@ Course halfround_course(const CourseSpec& spec, const CourseOptions& o) {
 }
 
 Course file_course(const CourseSpec& spec, const CourseOptions& o) {
-  Profile p = read_profile_file(spec.path, o.max_gap_m, o.names.max_gap);
+  Profile p = spec.file_text ? parse_profile_csv(*spec.file_text, spec.path, o.max_gap_m, o.names.max_gap)
+                             : read_profile_file(spec.path, o.max_gap_m, o.names.max_gap);
   if (o.length_m) {
     const double available = p.x_end_m() - p.x_begin_m();
     if (*o.length_m > available * (1.0 + 1e-12)) {
@@ -253,6 +257,30 @@ Course make_course(const CourseSpec& spec, const CourseOptions& options) {
     case CourseKind::file: return file_course(spec, options);
   }
   throw std::logic_error("make_course: unknown kind");
+}
+
+CourseOptions parse_course_options(const CourseOptionText& t, const CourseOptions::Names& names) {
+  CourseOptions o;
+  o.names = names;
+  if (!t.length.empty()) o.length_m = units::parse_quantity(t.length, Dimension::length, names.length);
+  if (!t.spacing.empty()) o.spacing_m = units::parse_quantity(t.spacing, Dimension::length, names.spacing);
+  if (!t.run_up.empty()) o.run_up_m = units::parse_quantity(t.run_up, Dimension::length, names.run_up);
+  if (!t.detrend_length.empty()) {
+    o.detrend_length_m = units::parse_quantity(t.detrend_length, Dimension::length, names.detrend_length);
+  }
+  if (!t.max_gap.empty()) o.max_gap_m = units::parse_quantity(t.max_gap, Dimension::length, names.max_gap);
+  if (!t.seed.empty()) {
+    std::uint64_t seed = 0;
+    const char* first = t.seed.data();
+    const char* last = first + t.seed.size();
+    const auto [end, ec] = std::from_chars(first, last, seed);
+    if (ec != std::errc() || end != last) {
+      throw InputError(fmt::format("{} = \"{}\": must be a whole number from 0 to {}", names.seed, excerpt(t.seed),
+                                   std::numeric_limits<std::uint64_t>::max()));
+    }
+    o.seed = seed;
+  }
+  return o;
 }
 
 Course make_course(std::string_view text, const CourseOptions& options) {

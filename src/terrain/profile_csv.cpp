@@ -134,7 +134,7 @@ Profile parse_profile_csv(std::string_view text, std::string_view source, double
   return Profile(std::move(x), std::move(z));
 }
 
-Profile read_profile_file(const std::string& path, double max_gap_m, std::string_view gap_option) {
+std::string read_profile_text(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(fmt::format("profile file {}: {}", path,
@@ -145,7 +145,11 @@ Profile read_profile_file(const std::string& path, double max_gap_m, std::string
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(fmt::format("profile file {}: cannot be read", path));
-  return parse_profile_csv(text.str(), path, max_gap_m, gap_option);
+  return text.str();
+}
+
+Profile read_profile_file(const std::string& path, double max_gap_m, std::string_view gap_option) {
+  return parse_profile_csv(read_profile_text(path), path, max_gap_m, gap_option);
 }
 
 }  // namespace isusim::terrain

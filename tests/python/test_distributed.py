@@ -378,3 +378,118 @@ def test_a_tolerance_study_of_a_dict_equals_the_local_function(client, tmp_path)
     run = dist.tolerance(study, client=client, out=tmp_path / "dask", samples=16, bootstrap=10, chunk_size=7,
                          progress=False)
     assert run.summary == local.summary
+
+
+# ---------------------------------------------------------------------------
+# The ride studies: short courses, few speeds and a relaxed integration
+# tolerance, so that each run takes a fraction of a second.
+
+RIDE_SETS = ["simulation.relative_tolerance=1e-3"]
+RIDE_FILES = ["ride.csv", "ride.json", "units.csv"]
+
+
+def local_ride(command, out, args, files):
+    """The files of `isusim ride|ride-limit` (the C++ command line, 2 threads) as bytes, and the process."""
+    p = subprocess.run([isusim_binary(), command, *args, "--threads", "2", "--quiet", "-o", str(out), "--json",
+                        *[a for s in RIDE_SETS for a in ("--set", s)]], capture_output=True, text=True,
+                       timeout=TIMEOUT_S)
+    assert p.returncode == 0, p.stderr
+    return {name: (out / name).read_bytes() for name in files}, p
+
+
+def folder_files(out, names):
+    return {name: (out / name).read_bytes() for name in names}
+
+
+def test_ride_on_local_2_equals_isusim_ride_byte_for_byte(tmp_path):
+    args = ["iso8608:E", "--speeds", "12km/h,40km/h,25km/h,55km/h", "--length", "8m", "--seed", "3",
+            "--record", "30 km/h"]
+    files = RIDE_FILES + ["record.csv"]
+    want, p_local = local_ride("ride", tmp_path / "local", args, files)
+    p = python_cli("ride", *args, *[a for s in RIDE_SETS for a in ("--set", s)], "--scheduler", "local:2",
+                   "-o", str(tmp_path / "dask"), "--json")
+    assert p.returncode == 0, p.stderr
+    assert folder_files(tmp_path / "dask", files) == want
+    assert p.stdout == p_local.stdout  # the summary as the local --json prints it
+    summary = json.loads(p.stdout)
+    assert [r["speed_m_s"] for r in summary["rows"]] == pytest.approx([12 / 3.6, 40 / 3.6, 25 / 3.6, 55 / 3.6])
+    assert "ride_limiting_speed_m_s" in summary and "record" in summary
+    m, m_local = manifest(tmp_path / "dask"), manifest(tmp_path / "local")
+    assert m["files"] == m_local["files"] == ["record.csv", "ride.csv", "units.csv", "ride.json"]
+    assert m["configuration"] == m_local["configuration"] and m["command"] == "ride"
+    assert m["complete"] is True and m["exit_status"] == 0 and m["study"]["runs_written"] == 4
+    assert p.stderr.count("isusim: chunk ") == 4, p.stderr  # a run per chunk
+    assert not (tmp_path / "dask" / "ride-runs.partial.csv").exists()
+
+
+def test_ride_limit_on_a_scheduler_equals_isusim_ride_limit_byte_for_byte(client, tmp_path):
+    files = ["ride.csv", "ride_limit.csv", "ride-limit.json"]
+    want, _ = local_ride("ride-limit", tmp_path / "local", ["--rms", "1in,3in", "--speeds", "10km/h,30km/h",
+                                                            "--length", "8m"], files)
+    cfg = isusim.Config().set("simulation.relative_tolerance", 1e-3)
+    run = dist.ride_limit(cfg, rms=["1 in", "3 in"], speeds="10km/h,30km/h", client=client, out=tmp_path / "dask",
+                          length="8m", progress=False)
+    assert run.exit_status == 0 and len(run.summary["ride_limit"]) == 2
+    assert folder_files(tmp_path / "dask", files) == want
+
+
+def test_killing_a_worker_in_the_middle_of_a_ride_study_loses_no_run(client, tmp_path):
+    speeds = "10km/h:60km/h:6"
+    want, _ = local_ride("ride", tmp_path / "local", ["iso8608:E", "--speeds", speeds, "--length", "8m"], RIDE_FILES)
+    before = set(client.scheduler_info()["workers"])
+    kill_a_busy_worker, killed = worker_killer(client)
+    cfg = isusim.Config().set("simulation.relative_tolerance", 1e-3)
+    run = dist.ride(cfg, "iso8608:E", speeds, client=client, out=tmp_path / "dask", length="8m",
+                    progress=kill_a_busy_worker)
+    assert killed and killed[0][1] < 6  # in the middle of the six runs
+    assert run.exit_status == 0 and len(run.summary["rows"]) == 6
+    assert folder_files(tmp_path / "dask", RIDE_FILES) == want
+    assert killed[0][0] in before and killed[0][0] not in client.scheduler_info()["workers"]
+
+
+def test_a_ride_study_stopped_by_sigint_resumes_to_the_same_files(client, tmp_path):
+    speeds = "10km/h:60km/h:8"
+    want, _ = local_ride("ride", tmp_path / "local", ["rms:1in", "--speeds", speeds, "--length", "8m"], RIDE_FILES)
+    cfg = isusim.Config().set("simulation.relative_tolerance", 1e-3)
+    out = tmp_path / "dask"
+    sent = []
+
+    def stop_after_two_runs(progress):  # the signal as Ctrl-C sends it, to this process, once
+        if not sent and progress["written"] >= 2 and progress["done"] < progress["total"]:
+            sent.append(progress["written"])
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(dist.Interrupted) as stopped:
+        dist.ride(cfg, "rms:1in", speeds, client=client, out=out, length="8m", progress=stop_after_two_runs)
+    assert stopped.value.signal == signal.SIGINT
+    m = manifest(out)
+    assert m["complete"] is False and m["exit_status"] == 130
+    written = m["study"]["runs_written"]
+    assert 2 <= written < 8
+    assert m["files"] == ["ride-runs.partial.csv"]
+    assert not (out / "ride.csv").exists()
+
+    with pytest.raises(isusim.InputError, match="speeds '10km/h:60km/h:8' there, '10km/h:60km/h:9' now"):
+        dist.ride(cfg, "rms:1in", "10km/h:60km/h:9", client=client, out=out, length="8m", resume=True,
+                  progress=False)
+    run = dist.ride(cfg, "rms:1in", speeds, client=client, out=out, length="8m", resume=True, progress=False)
+    assert run.exit_status == 0
+    assert folder_files(out, RIDE_FILES) == want
+    m = manifest(out)
+    assert m["complete"] is True and m["study"]["resumed_at_run"] == written
+    assert sorted(m["files"]) == RIDE_FILES
+    assert not (out / "ride-runs.partial.csv").exists()
+
+
+def test_bad_ride_input_is_the_local_error_before_any_cluster(tmp_path):
+    for args in (["iso8608:Z", "--speeds", "20km/h"], ["iso8608:D", "--speeds", "20km/h,500km/h"],
+                 ["file:" + str(tmp_path / "missing.csv")]):
+        p_local = subprocess.run([isusim_binary(), "ride", *args, "-o", str(tmp_path / "local")], capture_output=True,
+                                 text=True, timeout=TIMEOUT_S)
+        # An address where nothing listens: the error comes before the cluster is asked.
+        p = python_cli("ride", *args, "--scheduler", "tcp://127.0.0.1:9", "-o", str(tmp_path / "dask"))
+        assert p_local.returncode == p.returncode == 2, (p_local.stderr, p.stderr)
+        assert p.stderr == p_local.stderr
+        assert not (tmp_path / "dask").exists()
+    p = python_cli("ride", "--speeds", "20km/h")  # a study's option without --scheduler
+    assert p.returncode == 2 and "--speeds: the ride study runs on a cluster with --scheduler" in p.stderr

@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "isusim/config/vehicle_params.h"
@@ -58,6 +59,54 @@ std::optional<double> crossing(const std::vector<double>& x, const std::vector<d
 StudyResult ride_study(const VehicleConfig& c, const terrain::Course& course, const std::vector<double>& speeds_m_s,
                        int threads, std::optional<double> record_speed_m_s = std::nullopt,
                        const StudyProgress& progress = {});
+
+/// The runs of `isusim ride` (one course, a run per speed) or `isusim
+/// ride-limit` (a course per roughness, a run per roughness and speed: run i
+/// is course i / speeds, speed i % speeds), checked once, computed one at a
+/// time (in any order, anywhere: isusim.distributed's workers) and assembled
+/// by ride_plan_result into the result of the study. ride_study and
+/// ride_limit_study are this with the runs on threads.
+struct RidePlan {
+  enum class Kind { ride, ride_limit } kind = Kind::ride;
+  vehicle::VehicleModel model;  ///< with its configuration (model.config)
+  std::vector<terrain::Course> courses;
+  std::vector<double> rms_m;       ///< ride_limit: the roughness of each course
+  std::vector<double> speeds_m_s;
+  std::optional<double> record_speed_m_s;  ///< ride: the speed whose time series record.csv holds
+  terrain::CourseOptions options;          ///< ride_limit: the courses' layout (the summary's seed)
+
+  std::size_t runs() const { return courses.size() * speeds_m_s.size(); }
+  /// Run i. @throws InputError, NumericalError as the simulation.
+  RideMetrics run(std::size_t i) const;
+  /// A note of run i for the progress ("30 km/h: 2.1 W").
+  std::string note(std::size_t i, const RideMetrics& m) const;
+};
+
+/// The plan of isusim ride (the checks of ride_study). @throws InputError.
+RidePlan ride_plan(const VehicleConfig& c, terrain::Course course, const std::vector<double>& speeds_m_s,
+                   std::optional<double> record_speed_m_s = std::nullopt);
+
+/// The plan of isusim ride-limit (the checks of ride_limit_study). @throws InputError.
+RidePlan ride_limit_plan(const VehicleConfig& c, const std::vector<double>& rms_m,
+                         const std::vector<double>& speeds_m_s, const terrain::CourseOptions& options);
+
+/// The time series of the plan's record speed (ride, record_speed_m_s set):
+/// its metrics and the table "record".
+std::pair<RideMetrics, Table> ride_record(const RidePlan& plan);
+
+/// The study's result from every run's metrics in run order (and, for a ride
+/// plan with a record speed, ride_record's result): what ride_study or
+/// ride_limit_study returns for the plan.
+StudyResult ride_plan_result(const RidePlan& plan, const std::vector<RideMetrics>& runs,
+                             std::optional<std::pair<RideMetrics, Table>> record = std::nullopt);
+
+/// The metrics as numbers, exactly (counts as whole doubles), and back; the
+/// layout is kRideScalars values, then kStationValues per station.
+inline constexpr std::size_t kRideScalars = 14;
+inline constexpr std::size_t kStationValues = 14;
+std::vector<double> ride_metrics_values(const RideMetrics& m);
+/// @throws InputError if `values` is not a layout of `stations` stations.
+RideMetrics ride_metrics_from_values(const std::vector<double>& values, std::size_t stations);
 
 /// isusim ride --modes: {"modes": [{"frequency_Hz", "label", "shape"}]} ascending, and the table "modes".
 StudyResult modes_study(const VehicleConfig& c);

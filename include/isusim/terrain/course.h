@@ -36,6 +36,9 @@ struct CourseSpec {
   char iso_class = 0;   ///< iso8608: 'A' .. 'H'
   double value_m = 0;   ///< rms: the detrended RMS; halfround: the radius (= height)
   std::string path;     ///< file
+  /// file: the file's text when it was read already (read_profile_text), for a
+  /// machine that has no access to the path; absent: the path is read.
+  std::optional<std::string> file_text;
 };
 
 /// Parses a specification. `option` names where it was given ("COURSE").
@@ -61,6 +64,21 @@ struct CourseOptions {
     std::string max_gap = "--max-gap";
   } names;
 };
+
+/// The options as text, as given (empty: not given).
+struct CourseOptionText {
+  std::string length;
+  std::string seed;
+  std::string spacing;
+  std::string run_up;
+  std::string detrend_length;
+  std::string max_gap;
+};
+
+/// The options in SI, each parsed as a quantity with a unit (a bare number is
+/// SI; the seed a whole number); absent ones keep the defaults. Messages and
+/// the result's names are `names`. @throws InputError naming the option.
+CourseOptions parse_course_options(const CourseOptionText& text, const CourseOptions::Names& names = {});
 
 /// Allowed ranges (SI), with the reasons in docs/model.md §12.
 inline constexpr double kMaxCourseLength_m = 200e3;

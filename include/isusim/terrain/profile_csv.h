@@ -28,6 +28,9 @@ inline constexpr std::size_t kMaxProfileKnots = std::size_t{1} << 22;
 Profile parse_profile_csv(std::string_view text, std::string_view source, double max_gap_m,
                           std::string_view gap_option = "--max-gap");
 
+/// The text of a profile file. @throws InputError if it cannot be read.
+std::string read_profile_text(const std::string& path);
+
 /// Reads and parses a profile file. @throws InputError if it cannot be read or parsed.
 Profile read_profile_file(const std::string& path, double max_gap_m, std::string_view gap_option = "--max-gap");
 
