@@ -67,8 +67,9 @@ def local(binary, args, repeat):
 
 def report(what, seconds, count, unit):
     wall, cpu = seconds
-    print(f"{what}: {wall:.2f} s, {count / wall:.0f} {unit}/s; CPU {cpu:.2f} s, {cpu / count * 1e3:.3f} ms per "
-          f"{unit[:-1]}")
+    rate = count / wall
+    print(f"{what}: {wall:.2f} s, {rate:.0f}" if rate >= 100 else f"{what}: {wall:.2f} s, {rate:.3g}",
+          f"{unit}/s; CPU {cpu:.2f} s, {cpu / count * 1e3:.3f} ms per {unit[:-1]}")
 
 
 def main():

@@ -28,7 +28,8 @@ def main(argv=None) -> int:
     mo = sub.add_parser("motions", help="write the bump and the seeded random-road motion CSVs (t_s,W_D_m) into DIR")
     mo.add_argument("--out", default="examples/motions", help="output folder (default: examples/motions)")
     mo.add_argument("--seed", type=int, default=14, help="seed of the random road (default: 14)")
-    rd = sub.add_parser("ride", help="the vehicle's ride studies (docs/model.md §14) -> DIR/report.html")
+    rd = sub.add_parser("ride", help="the vehicle's ride studies (docs/model.md §14) -> DIR/report.html; with COURSE "
+                                      "and --scheduler: isusim ride on a Dask cluster (docs/distributed.md)")
     rd.add_argument("-o", "--out", default=None, help="output folder (default: ride-out; with --scheduler: out)")
     rd.add_argument("-c", "--config", action="append", default=[], help="TOML file(s) merged over the built-in configuration")
     rd.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override one key (repeatable)")
@@ -119,7 +120,8 @@ def _ride_mode(args):
     elif args.course or study_only:
         what = f"COURSE {args.course}" if args.course else study_only[0]
         problem = f"{what}: the ride study runs on a cluster with --scheduler tcp://HOST:8786|local:N (on this " \
-                  "machine alone: isusim ride COURSE); without them, python3 -m isusim ride writes the ride report"
+                  "machine alone: isusim ride COURSE); python3 -m isusim ride without COURSE and --scheduler writes " \
+                  "the ride report"
     if problem:
         print(f"isusim: error: {problem}", file=sys.stderr)
         return 2

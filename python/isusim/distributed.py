@@ -551,26 +551,37 @@ def _prepare_sweep(native_cfg, options: list, origin: str, out: str, resume: boo
     return study
 
 
-def _run_sweep(study: _SweepStudy, client, chunk_size, progress, scheduler_text: str,
-               on_open: Callable = None) -> StudyRun:
+def _run_chunked(study, client, chunk_size, total: int, default: int, command: str, on_open: Optional[Callable],
+                 write: Callable) -> StudyRun:
+    """The frame of a study in chunks: the workers' preflight, the chunks of
+    the cases not yet written, the run folder; write(folder, chunks, size,
+    workers, threads) computes and writes the files. A failure is recorded in
+    the manifest with the exit status it gives."""
     infos = preflight(client)
     workers = _workers(client)
     threads = sum(int(workers.get(a, {}).get("nthreads", 1)) for a in infos) or 1
-    total, start = study.spec.cases, study.start
-    size = _chunk_size(chunk_size, total - start, threads)
-    chunks = [(first, min(size, total - first)) for first in range(start, total, size)]
+    size = _chunk_size(chunk_size, total - study.start, threads, default)
+    chunks = [(first, min(size, total - first)) for first in range(study.start, total, size)]
     if on_open is not None:
         on_open()
-    folder = _isusim._RunFolder(study.out, "sweep", study.command_line, _isusim.now_utc(), study.config_toml,
+    folder = _isusim._RunFolder(study.out, command, study.command_line, _isusim.now_utc(), study.config_toml,
                                 _isusim.input_files(study.command_line[1:]), study.names.out)
     try:
-        return _write_sweep(folder, study, client, chunks, size, len(infos), threads, scheduler_text, progress)
+        return write(folder, chunks, size, len(infos), threads)
     except Interrupted:
         raise
     except BaseException as e:
         status = 2 if isinstance(e, (InputError, ClusterError)) else 3 if isinstance(e, OutputError) else 1
         folder.fail(status, str(e))
         raise
+
+
+def _run_sweep(study: _SweepStudy, client, chunk_size, progress, scheduler_text: str,
+               on_open: Callable = None) -> StudyRun:
+    def write(folder, chunks, size, n_workers, threads):
+        return _write_sweep(folder, study, client, chunks, size, n_workers, threads, scheduler_text, progress)
+
+    return _run_chunked(study, client, chunk_size, study.spec.cases, DEFAULT_CHUNK_SIZE, "sweep", on_open, write)
 
 
 def _write_sweep(folder, study: _SweepStudy, client, chunks: list, size: int, n_workers: int, threads: int,
@@ -946,24 +957,27 @@ def tolerance(study, config=None, client=None, out="out", *, samples: int = 1000
 
 def _run_tolerance(study: _ToleranceStudy, client, chunk_size, progress, scheduler_text: str,
                    on_open: Callable = None) -> StudyRun:
-    infos = preflight(client)
-    workers = _workers(client)
-    threads = sum(int(workers.get(a, {}).get("nthreads", 1)) for a in infos) or 1
-    total, start = study.plan.evaluations, study.start
-    size = _chunk_size(chunk_size, total - start, threads, DEFAULT_TOLERANCE_CHUNK_SIZE)
-    chunks = [(first, min(size, total - first)) for first in range(start, total, size)]
-    if on_open is not None:
-        on_open()
-    folder = _isusim._RunFolder(study.out, "tolerance", study.command_line, _isusim.now_utc(), study.config_toml,
-                                _isusim.input_files(study.command_line[1:]), study.names.out)
-    try:
+    def write(folder, chunks, size, _workers_, _threads):
         return _write_tolerance(folder, study, client, chunks, size, scheduler_text, progress)
-    except Interrupted:
-        raise
-    except BaseException as e:
-        status = 2 if isinstance(e, (InputError, ClusterError)) else 3 if isinstance(e, OutputError) else 1
-        folder.fail(status, str(e))
-        raise
+
+    return _run_chunked(study, client, chunk_size, study.plan.evaluations, DEFAULT_TOLERANCE_CHUNK_SIZE, "tolerance",
+                        on_open, write)
+
+
+def _stop_with_partial(folder, partial, entry: dict, signum: int, what: str, total: int, written: int,
+                       scheduler_text: str):
+    """A study whose files are assembled at the end, stopped by a signal: the
+    rows gathered so far committed as the partial file, the manifest saying so;
+    raises Interrupted (its .run: the summary of the stop)."""
+    path = partial.commit()
+    folder.set_entry("study", json.dumps(entry))
+    summary = {what: total, "done": written, "scheduler": scheduler_text,
+               "interrupted_by": _isusim.signal_name(signum), "file": path}
+    folder.finish(128 + signum, True)
+    e = Interrupted(signum, f"interrupted by {_isusim.signal_name(signum)} after {written} of {total} {what}; "
+                            f"{path} holds those done")
+    e.run = StudyRun(summary, 128 + signum, [path])
+    raise e
 
 
 def _write_tolerance(folder, study: _ToleranceStudy, client, chunks: list, size: int, scheduler_text: str,
@@ -1005,16 +1019,8 @@ def _write_tolerance(folder, study: _ToleranceStudy, client, chunks: list, size:
             files, summary_text, failed = study.plan.files()
             paths = [folder.write_file(name, text) for name, text in files]
     if stopped:
-        path = partial.commit()
-        folder.set_entry("study", json.dumps(_tolerance_entry(study, written, size, scheduler_text)))
-        summary = {"evaluations": total, "done": written, "scheduler": scheduler_text,
-                   "interrupted_by": _isusim.signal_name(stopped), "file": path}
-        folder.finish(128 + stopped, True)
-        run = StudyRun(summary, 128 + stopped, [path])
-        e = Interrupted(stopped, f"interrupted by {_isusim.signal_name(stopped)} after {written} of {total} "
-                                 f"evaluations; {path} holds those done")
-        e.run = run
-        raise e
+        _stop_with_partial(folder, partial, _tolerance_entry(study, written, size, scheduler_text), stopped,
+                           "evaluations", total, written, scheduler_text)
     folder.set_entry("study", json.dumps(_tolerance_entry(study, written, size, scheduler_text)))
     status = 4 if failed else 0
     folder.finish(status, False)
@@ -1257,24 +1263,11 @@ def _ride_api(config, study: dict, client, out, chunk_size, resume, progress, fu
 
 def _run_ride(study: _RideStudy, client, chunk_size, progress, scheduler_text: str,
               on_open: Callable = None) -> StudyRun:
-    infos = preflight(client)
-    workers = _workers(client)
-    threads = sum(int(workers.get(a, {}).get("nthreads", 1)) for a in infos) or 1
-    total, start = study.plan.runs, study.start
-    size = _chunk_size(chunk_size, total - start, threads, DEFAULT_RIDE_CHUNK_SIZE)
-    chunks = [(first, min(size, total - first)) for first in range(start, total, size)]
-    if on_open is not None:
-        on_open()
-    folder = _isusim._RunFolder(study.out, study.command, study.command_line, _isusim.now_utc(), study.config_toml,
-                                _isusim.input_files(study.command_line[1:]), study.names.out)
-    try:
+    def write(folder, chunks, size, _workers_, _threads):
         return _write_ride(folder, study, client, chunks, size, scheduler_text, progress)
-    except Interrupted:
-        raise
-    except BaseException as e:
-        status = 2 if isinstance(e, (InputError, ClusterError)) else 3 if isinstance(e, OutputError) else 1
-        folder.fail(status, str(e))
-        raise
+
+    return _run_chunked(study, client, chunk_size, study.plan.runs, DEFAULT_RIDE_CHUNK_SIZE, study.command, on_open,
+                        write)
 
 
 def _write_ride(folder, study: _RideStudy, client, chunks: list, size: int, scheduler_text: str,
@@ -1334,16 +1327,8 @@ def _write_ride(folder, study: _RideStudy, client, chunks: list, size: int, sche
             del partial  # not committed: no such file in the folder
             paths = [folder.write_file(name, text) for name, text in files]
     if stopped:
-        path = partial.commit()
-        folder.set_entry("study", json.dumps(_ride_entry(study, written, size, scheduler_text)))
-        summary = {"runs": total, "done": written, "scheduler": scheduler_text,
-                   "interrupted_by": _isusim.signal_name(stopped), "file": path}
-        folder.finish(128 + stopped, True)
-        run = StudyRun(summary, 128 + stopped, [path])
-        e = Interrupted(stopped, f"interrupted by {_isusim.signal_name(stopped)} after {written} of {total} runs; "
-                                 f"{path} holds those done")
-        e.run = run
-        raise e
+        _stop_with_partial(folder, partial, _ride_entry(study, written, size, scheduler_text), stopped, "runs",
+                           total, written, scheduler_text)
     folder.set_entry("study", json.dumps(_ride_entry(study, written, size, scheduler_text)))
     folder.finish(0, False)
     return StudyRun(json.loads(summary_text), 0, paths, [], summary_text)
