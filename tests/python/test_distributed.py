@@ -481,6 +481,23 @@ def test_a_ride_study_stopped_by_sigint_resumes_to_the_same_files(client, tmp_pa
     assert not (out / "ride-runs.partial.csv").exists()
 
 
+def test_a_failed_ride_run_fails_the_study_with_the_local_error(client, tmp_path):
+    # A 1 m half-round: at 5 m/s the wheels ride over it, at 100 m/s the unit is driven
+    # beyond its travel (the main chamber's volume would not be positive): the local
+    # command ends with that run's error and writes no table.
+    args = ["halfround:1m", "--speeds", "5m/s,100m/s,8m/s", "--length", "15m", "--set", RIDE_SETS[0]]
+    p_local = subprocess.run([isusim_binary(), "ride", *args, "--quiet", "-o", str(tmp_path / "local")],
+                             capture_output=True, text=True, timeout=TIMEOUT_S)
+    assert p_local.returncode == 2 and "the main chamber volume is not positive" in p_local.stderr, p_local.stderr
+    p = python_cli("ride", *args, "--scheduler", client.scheduler.address, "-o", str(tmp_path / "dask"))
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.splitlines()[-1] == p_local.stderr.strip()
+    assert [n for n in os.listdir(tmp_path / "dask") if not n.startswith(".")] == ["manifest.json"]  # no table
+    m = manifest(tmp_path / "dask")
+    assert m["complete"] is False and m["exit_status"] == 2 and m["files"] == [] and m["status"] == "failed"
+    assert "the main chamber volume is not positive" in m["error"]
+
+
 def test_bad_ride_input_is_the_local_error_before_any_cluster(tmp_path):
     for args in (["iso8608:Z", "--speeds", "20km/h"], ["iso8608:D", "--speeds", "20km/h,500km/h"],
                  ["file:" + str(tmp_path / "missing.csv")]):
