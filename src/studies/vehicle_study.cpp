@@ -6,7 +6,9 @@
 #include <exception>
 #include <fmt/format.h>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "isusim/core/error.h"
 #include "isusim/core/units.h"
