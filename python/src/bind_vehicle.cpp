@@ -144,7 +144,7 @@ void bind_vehicle(py::module_& m) {
            const py::int_& seed, std::optional<int> threads, std::optional<Quantity> record) {
           const isusim::VehicleConfig vc = c.resolve_vehicle();
           terrain::CourseOptions o;
-          o.names = {"length", "seed", "spacing", "run_up", "detrend_length", "max_gap"};
+          o.names = course_names(false);
           const terrain::CourseSpec spec = terrain::parse_course(course, "ride(course)");
           if (length) o.length_m = to_si(*length, Dimension::length, "length");
           else if (spec.kind != terrain::CourseKind::file) o.length_m = 500.0;
@@ -312,7 +312,7 @@ void bind_vehicle(py::module_& m) {
            std::optional<int> threads) {
           const isusim::VehicleConfig vc = c.resolve_vehicle();
           terrain::CourseOptions o;
-          o.names = {"length", "seed", "spacing", "run_up", "detrend_length", "max_gap"};
+          o.names = course_names(false);
           o.length_m = to_si(length, Dimension::length, "length");
           o.seed = seed_of(seed);
           const std::vector<double> r_m = values_of(rms, Dimension::length, "rms");
@@ -358,7 +358,7 @@ void bind_vehicle(py::module_& m) {
         [](const std::string& course, std::optional<Quantity> length, const py::int_& seed, const Quantity& spacing,
            const Quantity& run_up, const Quantity& detrend_length, const Quantity& max_gap) {
           terrain::CourseOptions o;
-          o.names = {"length", "seed", "spacing", "run_up", "detrend_length", "max_gap"};
+          o.names = course_names(false);
           if (length) o.length_m = to_si(*length, Dimension::length, "length");
           o.seed = seed_of(seed);
           o.spacing_m = to_si(spacing, Dimension::length, "spacing");
