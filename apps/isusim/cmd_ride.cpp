@@ -126,12 +126,12 @@ void add_obstacle_command(CLI::App& app) {
 
 void add_fire_command(CLI::App& app) {
   auto opts = std::make_shared<CommonOptions>();
-  auto duration = std::make_shared<std::string>("4 s");
+  auto duration = std::make_shared<std::string>("30 s");
   CLI::App* cmd = app.add_subcommand(
       "fire", "the gun's recoil from rest ([firing]): peak pitch, pitch rate and driver acceleration, settling of the "
               "pitch to 5 %, peak unit pressures per station");
   add_common_options(cmd, *opts);
-  cmd->add_option("--duration", *duration, "time simulated from the shot, e.g. \"4 s\"")->capture_default_str();
+  cmd->add_option("--duration", *duration, "time simulated from the shot (the default lets the built-in vehicle's pitch settle to 5 %)")->capture_default_str();
   cmd->callback([=]() {
     const VehicleConfig c = load_config(*opts).resolve_vehicle();
     finish(*opts, "fire", fire_study(c, parse_option_quantity(*duration, units::Dimension::time, "--duration")));

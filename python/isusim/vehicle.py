@@ -73,7 +73,7 @@ def obstacle(cfg=None, heights: Values = "4in:12in:5", speeds: Values = "5km/h:4
     return _result(_isusim.obstacle(_native(cfg), _values(heights), _values(speeds), threads))
 
 
-def fire(cfg=None, duration: Value = "4 s"):
+def fire(cfg=None, duration: Value = "30 s"):
     """`isusim fire`: table "fire" (the time series), summary peaks, settling time, stations."""
     _, _native, _quantity, _result = _api()
     return _result(_isusim.fire(_native(cfg), _quantity(duration)))
@@ -99,7 +99,7 @@ class Plan:
     heights_in: tuple = (4.0, 8.0, 12.0)
     obstacle_speeds: tuple = (5 / 3.6, 10 / 3.6, 20 / 3.6, 30 / 3.6)
     rough_course: str = "rms:2in"
-    fire_duration_s: float = 4.0
+    fire_duration_s: float = 30.0
     relative_tolerance: Optional[float] = None  # None: the configuration's
 
     @staticmethod
