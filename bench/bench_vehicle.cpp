@@ -32,6 +32,7 @@ void BM_RideClassE(benchmark::State& state) {
   isusim::vehicle::Excitation ex;
   ex.profile = &course.profile;
   ex.speed_m_s = V;
+  ex.smooth_ground = true;  // as isusim ride does for a random course
   ex.start_x_m = course.profile.x_begin_m();
   isusim::vehicle::SimulationOptions so;
   so.duration_s = 30.0;

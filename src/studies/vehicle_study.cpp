@@ -163,6 +163,10 @@ RideMetrics ride_run(const VehicleModel& v, const terrain::Course& course, doubl
   vehicle::Excitation ex;
   ex.profile = &course.profile;
   ex.speed_m_s = speed;
+  // A random course is a band-limited signal's samples: through the spline
+  // (no kinks where a knot crosses a pad's edge); an obstacle or a file keeps
+  // its piecewise-linear shape (a spline would ring at an obstacle's edges).
+  ex.smooth_ground = course.spectrum.has_value();
   const double L_c = v.config.vehicle.contact_length_m;
   // The front wheel's contact starts at the first knot; the run ends when the rear's leaves the last.
   ex.start_x_m = course.profile.x_begin_m() - front_m(v) - 0.5 * L_c;

@@ -67,7 +67,8 @@ GroundPoint ground_at(const VehicleModel& v, const Excitation& ex, std::size_t j
   if (ex.profile == nullptr) return {};
   const double x_j = v.config.vehicle.stations_m[j];
   const double x = ex.start_x_m + ex.speed_m_s * t + x_j * std::cos(theta);
-  const terrain::Profile::Contact c = ex.profile->contact(x, v.config.vehicle.contact_length_m);
+  const double L = v.config.vehicle.contact_length_m;
+  const terrain::Profile::Contact c = ex.smooth_ground ? ex.profile->smooth_contact(x, L) : ex.profile->contact(x, L);
   return {c.height_m, c.slope * (ex.speed_m_s - x_j * std::sin(theta) * theta_rate)};
 }
 

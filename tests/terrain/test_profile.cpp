@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -116,4 +117,65 @@ TEST(Profile, RefusesKnotsThatAreNotAProfile) {
   EXPECT_NE(message([] { Profile({0.0, 1.0, 1.0}, {0.0, 0.0, 0.0}); }).find("knot 2"), std::string::npos);
   EXPECT_NE(message([] { Profile({0.0, 1.0}, {0.0, NAN}); }).find("not finite"), std::string::npos);
   EXPECT_NE(message([] { Profile::uniform(0.0, 0.0, {0.0, 1.0}); }).find("spacing"), std::string::npos);
+}
+
+// The smooth ground (docs/model.md §12): the clamped cubic spline reproduces a
+// cubic whose slope is zero at both ends, z = H (3 u^2 - 2 u^3), u = x / D, so
+// its average over a pad is the cubic's, integral H D (u^3 - u^4 / 2); the
+// ground is flat at 0 before the first knot.
+TEST(Profile, SmoothAverageOfAClampedCubicIsItsClosedForm) {
+  const double H = 0.4, D = 6.0;
+  std::vector<double> x, z;
+  for (double xi = 0.0; xi <= D + 1e-12; xi += (x.size() % 3 == 0 ? 0.07 : 0.11)) {
+    x.push_back(xi);
+    z.push_back(H * (3.0 * std::pow(xi / D, 2) - 2.0 * std::pow(xi / D, 3)));
+  }
+  x.push_back(D);
+  z.push_back(H);
+  if (x[x.size() - 1] - x[x.size() - 2] < 1e-3) {  // no sliver at the end
+    x.erase(x.end() - 2);
+    z.erase(z.end() - 2);
+  }
+  const Profile p(x, z);
+  const auto cubic = [&](double xi) { return xi <= 0.0 ? 0.0 : H * (3.0 * std::pow(xi / D, 2) - 2.0 * std::pow(xi / D, 3)); };
+  const auto F = [&](double xi) { return xi <= 0.0 ? 0.0 : H * D * (std::pow(xi / D, 3) - 0.5 * std::pow(xi / D, 4)); };
+  const double L = 0.25;
+  for (double xi : {0.05, 0.9, 2.345, 3.0, 4.71, 5.8}) {
+    const Profile::Contact c = p.smooth_contact(xi, L);
+    const double a = xi - L / 2, b = xi + L / 2;
+    EXPECT_NEAR(c.height_m, (F(b) - F(a)) / L, 1e-12) << "x " << xi;
+    EXPECT_NEAR(c.slope, (cubic(b) - cubic(a)) / L, 1e-12) << "x " << xi;
+    EXPECT_NEAR(p.smooth_contact(xi, 0.0).height_m, cubic(xi), 1e-12) << "x " << xi;
+  }
+}
+
+// Its point: where a knot crosses an end of the pad the rate of change of the
+// slope is continuous (the piecewise-linear average's jumps there by the
+// change of the segments' slopes over L).
+TEST(Profile, SmoothAverageHasNoKinkWhereAKnotCrossesThePadEdge) {
+  const Course c = make_course("iso8608:E", [] {
+    CourseOptions o;
+    o.length_m = 50.0;
+    return o;
+  }());
+  const double L = 0.25, e = 1e-6;
+  const std::vector<double>& xk = c.profile.x_m();
+  double jump_linear = 0, jump_smooth = 0;
+  for (std::size_t k = 100; k < 800; k += 37) {
+    const double x = xk[k] - L / 2;  // the pad's front edge on knot k
+    const auto curvature = [&](auto contact, double at) {
+      return (contact(at + e).slope - contact(at - e).slope) / (2.0 * e);
+    };
+    const auto lin = [&](double s) { return c.profile.contact(s, L); };
+    const auto smo = [&](double s) { return c.profile.smooth_contact(s, L); };
+    jump_linear = std::max(jump_linear, std::abs(curvature(lin, x + 2 * e) - curvature(lin, x - 2 * e)));
+    jump_smooth = std::max(jump_smooth, std::abs(curvature(smo, x + 2 * e) - curvature(smo, x - 2 * e)));
+    // The slope is still the derivative of the average.
+    const double fd = (c.profile.smooth_contact(x + 1e-6, L).height_m - c.profile.smooth_contact(x - 1e-6, L).height_m) / 2e-6;
+    EXPECT_NEAR(c.profile.smooth_contact(x, L).slope, fd, 1e-6 * std::max(1.0, std::abs(fd)));
+  }
+  std::printf("largest jump of d(slope)/dx at a knot crossing: %.3g (linear) %.3g (smooth) 1/m\n", jump_linear,
+              jump_smooth);
+  EXPECT_GT(jump_linear, 0.1);                 // 1/m: a kink of the slope
+  EXPECT_LT(jump_smooth, 1e-3 * jump_linear);  // continuous to the differences' resolution
 }

@@ -4,7 +4,9 @@
 // of |H(n)|^2 Gd(n) over the course's band, H the transfer function of the
 // same linear system assembled here independently (masses, springs, dampers
 // of hull, units and pads; the ground's contact averaging sinc(pi n L) and the
-// profile's linear interpolation sinc^2(pi n dx); each station's delay).
+// random course's cubic-spline interpolation, the cardinal spline's response
+// sinc^4(pi n dx) / (1 - 2/3 sin^2(pi n dx)) (the cubic B-spline's over its
+// sampled kernel); each station's delay).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,7 +65,9 @@ double gain2(const VehicleConfig& c, double k, double cu, double n, double V, do
   A[1][1] = -w * w * p.pitch_inertia_kg_m2;
   const cd ku = s * (k + iw * cu);
   const cd kp = s * (p.pad_stiffness_N_m + iw * p.pad_damping_N_s_m);
-  const double filter = sinc(kPi * n * p.contact_length_m) * std::pow(sinc(kPi * n * dx), 2);
+  const double sn = std::sin(kPi * n * dx);
+  const double spline = std::pow(sinc(kPi * n * dx), 4) / (1.0 - 2.0 / 3.0 * sn * sn);
+  const double filter = sinc(kPi * n * p.contact_length_m) * spline;
   for (std::size_t j = 0; j < N; ++j) {
     const double x = p.stations_m[j];
     const std::size_t r = 2 + j;

@@ -47,6 +47,14 @@ class Profile {
   };
   Contact contact(double x_m, double contact_length_m) const;
 
+  /// The same average over [x - L/2, x + L/2] of the smooth interpolant
+  /// instead: the cubic spline through the knots with zero slope at both ends
+  /// (C2 inside, C1 where it joins the flat ends), averaged exactly (its
+  /// integral is piecewise quartic). Its height and slope have no kinks where a
+  /// knot crosses an end of the pad (docs/model.md §12, "The smooth ground");
+  /// L = 0 gives the spline and its slope at x.
+  Contact smooth_contact(double x_m, double contact_length_m) const;
+
   /// The integral of z from the first knot to x (m^2), extended with the end
   /// heights beyond the ends (so negative before the first knot).
   double integral(double x_m) const;
@@ -70,11 +78,21 @@ class Profile {
     double c;
   };
   Point at(double x_m) const;
+  // The same for the spline, and its slope.
+  struct SplinePoint {
+    double z;
+    double slope;
+    double c;
+  };
+  SplinePoint spline_at(double x_m) const;
+  void build_spline();
 
   std::vector<double> x_;
   std::vector<double> z_;
   std::vector<double> c_;      // integral of (z - z_ref) from x_0 to each knot
   std::vector<double> slope_;  // dz/dx of each segment
+  std::vector<double> m_;      // the spline's second derivative at each knot
+  std::vector<double> cs_;     // integral of (spline - z_ref) from x_0 to each knot
   double z_ref_ = 0.0;     // the first height: keeps c_ small for profiles at a large altitude
   bool uniform_ = false;
   double inverse_spacing_ = 0.0;

@@ -67,10 +67,15 @@ struct Excitation {
   const terrain::Profile* profile = nullptr;  ///< nullptr: flat ground at height 0
   double speed_m_s = 0;
   double start_x_m = 0;                        ///< the CG's position along the profile at t = 0
+  /// Read the profile through its cubic spline (terrain::Profile::smooth_contact)
+  /// instead of its piecewise-linear interpolant: for the random courses,
+  /// samples of a band-limited process (docs/model.md §14, "Pads").
+  bool smooth_ground = false;
   bool firing = false;                         ///< the recoil force of [firing], starting at t = 0
 };
 
-/// The ground under station j: height averaged over the contact length and its rate.
+/// The ground under station j: height averaged over the contact length and its
+/// rate (of the spline if ex.smooth_ground, else of the piecewise-linear profile).
 struct GroundPoint {
   double height_m = 0;
   double rate_m_s = 0;
