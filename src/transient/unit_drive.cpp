@@ -50,6 +50,13 @@ UnitRates UnitDrive::rates_of(std::span<const double> ydot) const {
 
 bool UnitDrive::apply_valve_events(double t, std::span<const double> y, std::span<const int> found,
                                    const UnitRates& along, UnitEvaluation& e, std::vector<TransientEvent>* events) {
+  return isusim::apply_valve_events(*m_, memory, t, found, along, e, [&] { return evaluate(t, y); }, events,
+                                    "time-domain unit: the valve");
+}
+
+bool apply_valve_events(const HydraulicModel& m, ValveMemory& memory, double t, std::span<const int> found,
+                        const UnitRates& along, UnitEvaluation& e, const std::function<UnitEvaluation()>& reevaluate,
+                        std::vector<TransientEvent>* events, std::string_view who, long* event_count) {
   std::optional<std::size_t> root;
   for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
     if (found[r] != 0) root = r;
@@ -58,14 +65,14 @@ bool UnitDrive::apply_valve_events(double t, std::span<const double> y, std::spa
   bool restart = false;
   for (std::size_t k = 0;; ++k) {
     if (k >= kMaxEventsPerStep) {
-      throw NumericalError(fmt::format("time-domain unit: the valve changes mode more than {} times at t = {:.9g} s "
-                                       "(chattering)",
+      throw NumericalError(fmt::format("{} changes mode more than {} times at t = {:.9g} s (chattering)", who,
                                        kMaxEventsPerStep, t));
     }
-    const ValveTransition tr = valve_transition(*m_, memory, *root, e);
+    const ValveTransition tr = valve_transition(m, memory, *root, e);
     memory = tr.memory;
     restart = restart || tr.changes_rates;
-    e = evaluate(t, y);
+    if (event_count) *event_count += static_cast<long>(tr.event_count);
+    e = reevaluate();
     if (events) {
       for (std::size_t i = 0; i < tr.event_count; ++i) {
         events->push_back(TransientEvent{tr.events[i], tr.direction, t, e.out.W_D_m, e.out.Q0_m3_s, e.out.dp_Pa,
@@ -74,7 +81,7 @@ bool UnitDrive::apply_valve_events(double t, std::span<const double> y, std::spa
     }
     // Any event the new memory finds already passed at the same point (a
     // safeguard: none in a smooth motion).
-    const auto g = unit_roots(*m_, memory, valve_inputs(e), along);
+    const auto g = unit_roots(m, memory, valve_inputs(e), along);
     root.reset();
     for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
       if (g[r] > 0.0) root = r;

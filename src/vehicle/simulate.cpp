@@ -4,16 +4,15 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
-#include <optional>
 
 #include "isusim/core/error.h"
 #include "isusim/transient/integrator.h"
+#include "isusim/transient/unit_drive.h"
 
 namespace isusim::vehicle {
 namespace {
 
 constexpr long kMaxSteps = 50'000'000;
-constexpr std::size_t kMaxEventsPerStep = 8;
 // Per station after the unit's event functions: the jounce and rebound stops.
 constexpr std::size_t kStopRoots = 2;
 
@@ -260,32 +259,22 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
         ++res.stations[j].stop_contacts;
       }
       if (!v.isu()) continue;
-      std::optional<std::size_t> root;
-      for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
-        if (found[base + r] != 0) root = r;
-      }
-      if (!root) continue;
+      bool valve = false;
+      for (std::size_t r = 0; r < kValveRootCount; ++r) valve = valve || found[base + r] != 0;
+      if (!valve) continue;
       integ.interpolate_rate(t, rates);
-      const UnitRates along = sys.rates_of(rates, j);
-      for (std::size_t k = 0;; ++k) {
-        if (k >= kMaxEventsPerStep) {
-          throw NumericalError(fmt::format("vehicle: the valve of station {} changes mode more than {} times at "
-                                           "t = {:.9g} s (chattering)",
-                                           j, kMaxEventsPerStep, t));
-        }
-        const ValveTransition tr = valve_transition(v.unit, sys.memories[j], *root, e.stations[j].unit);
-        sys.memories[j] = tr.memory;
-        restart = restart || tr.changes_rates;
-        res.stations[j].valve_events += static_cast<long>(tr.event_count);
-        res.valve_events += static_cast<long>(tr.event_count);
-        sys.evaluate_at(t, ys, e);
-        const auto g = unit_roots(v.unit, sys.memories[j], valve_inputs(e.stations[j].unit), along);
-        root.reset();
-        for (std::size_t r = 0; r < kValveRootCount && !root; ++r) {
-          if (g[r] > 0.0) root = r;
-        }
-        if (!root) break;
-      }
+      UnitEvaluation ue = e.stations[j].unit;
+      long count = 0;
+      restart = apply_valve_events(
+                    v.unit, sys.memories[j], t, found.subspan(base, kValveRootCount), sys.rates_of(rates, j), ue,
+                    [&] {
+                      sys.evaluate_at(t, ys, e);
+                      return e.stations[j].unit;
+                    },
+                    nullptr, fmt::format("vehicle: the valve of station {}", j), &count) ||
+                restart;
+      res.stations[j].valve_events += count;
+      res.valve_events += count;
     }
     if (restart) integ.restart(ys);
   }

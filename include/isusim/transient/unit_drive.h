@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "isusim/motion/motion.h"
@@ -59,6 +60,19 @@ class UnitDrive final : public OdeSystem {
   WheelState wheel_;
   Kinematics pose_;
 };
+
+/// The valve's events of one unit at an integrator's return at a root, for any
+/// system that holds the unit (UnitDrive, the vehicle's stations): the first
+/// valve function in `found` moves `memory`, then any event the new memory
+/// finds already passed at the same point, each appended to `events` if
+/// given; `e` is re-evaluated by `reevaluate` (the unit at t with the current
+/// memory) after each. Returns whether the rates changed (the integration
+/// must restart at t); no valve function in `found`: nothing changes.
+/// @throws NumericalError naming `who` if the valve changes mode more than a
+/// few times at one instant (chattering).
+bool apply_valve_events(const HydraulicModel& m, ValveMemory& memory, double t, std::span<const int> found,
+                        const UnitRates& along, UnitEvaluation& e, const std::function<UnitEvaluation()>& reevaluate,
+                        std::vector<TransientEvent>* events, std::string_view who, long* event_count = nullptr);
 
 /// The energy integrals along a solution: input work, damper and friction
 /// dissipation, oil convected, gas heat (UnitPowers), J.
