@@ -17,6 +17,160 @@
 
 namespace isusim {
 
+namespace detail {
+
+// LU factors with partial pivoting of the n x n row-major matrix a, in place
+// (LAPACK's getrf convention: row c swapped with piv[c] at step c); false if singular.
+bool lu_factor(double* a, std::size_t n, std::size_t* piv) {
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t p = c;
+    for (std::size_t r = c + 1; r < n; ++r) {
+      if (std::fabs(a[r * n + c]) > std::fabs(a[p * n + c])) p = r;
+    }
+    piv[c] = p;
+    if (!(a[p * n + c] != 0.0)) return false;
+    if (p != c) {
+      for (std::size_t k = 0; k < n; ++k) std::swap(a[p * n + k], a[c * n + k]);
+    }
+    const double inv = 1.0 / a[c * n + c];
+    for (std::size_t r = c + 1; r < n; ++r) {
+      const double f = a[r * n + c] *= inv;
+      if (f == 0.0) continue;
+      for (std::size_t k = c + 1; k < n; ++k) a[r * n + k] -= f * a[c * n + k];
+    }
+  }
+  return true;
+}
+
+// Solves with lu_factor's factors; x has n entries `stride` apart.
+void lu_solve(const double* a, std::size_t n, const std::size_t* piv, double* x, std::size_t stride) {
+  for (std::size_t c = 0; c < n; ++c) {
+    if (piv[c] != c) std::swap(x[c * stride], x[piv[c] * stride]);
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    double s = x[r * stride];
+    for (std::size_t k = 0; k < r; ++k) s -= a[r * n + k] * x[k * stride];
+    x[r * stride] = s;
+  }
+  for (std::size_t r = n; r-- > 0;) {
+    double s = x[r * stride];
+    for (std::size_t k = r + 1; k < n; ++k) s -= a[r * n + k] * x[k * stride];
+    x[r * stride] = s / a[r * n + r];
+  }
+}
+
+// The Newton matrix M of a block-bordered system (IntegratorOptions::jacobian_blocks),
+// read from CVODE's dense matrix: M_kk factored per block, X_k = M_kk^-1 M_kB,
+// the border's Schur complement S = M_BB - sum_k M_Bk X_k factored; a solve is
+// c_k = M_kk^-1 b_k, x_B = S^-1 (b_B - sum_k M_Bk c_k), x_k = c_k - X_k x_B.
+struct BlockSolver {
+  struct Block {
+    std::vector<std::size_t> index;
+    std::vector<double> lu;        // nk x nk
+    std::vector<std::size_t> piv;
+    std::vector<double> X;         // nk x nB
+    std::vector<double> M_Bk;      // nB x nk
+  };
+  std::vector<Block> blocks;
+  std::vector<std::size_t> border;
+  std::vector<double> S;           // nB x nB
+  std::vector<std::size_t> piv_S;
+  std::vector<double> c;           // scratch: the blocks' partial solutions
+  std::vector<double> r;           // scratch: the border's
+
+  BlockSolver(const std::vector<std::size_t>& block_of) {
+    std::vector<std::size_t> ids;
+    for (std::size_t i = 0; i < block_of.size(); ++i) {
+      if (block_of[i] == IntegratorOptions::kBorder) {
+        border.push_back(i);
+        continue;
+      }
+      const auto it = std::find(ids.begin(), ids.end(), block_of[i]);
+      if (it == ids.end()) {
+        ids.push_back(block_of[i]);
+        blocks.emplace_back();
+      }
+      blocks[static_cast<std::size_t>(std::find(ids.begin(), ids.end(), block_of[i]) - ids.begin())].index.push_back(i);
+    }
+    const std::size_t nB = border.size();
+    std::size_t largest = 0;
+    for (Block& b : blocks) {
+      const std::size_t nk = b.index.size();
+      b.lu.resize(nk * nk);
+      b.piv.resize(nk);
+      b.X.resize(nk * nB);
+      b.M_Bk.resize(nB * nk);
+      largest += nk;
+    }
+    S.resize(nB * nB);
+    piv_S.resize(nB);
+    c.resize(largest);
+    r.resize(nB);
+  }
+
+  int setup(SUNMatrix A) {
+    sunrealtype** col = SUNDenseMatrix_Cols(A);  // col[k][i] = M(i, k)
+    const std::size_t nB = border.size();
+    for (std::size_t a = 0; a < nB; ++a) {
+      for (std::size_t b = 0; b < nB; ++b) S[a * nB + b] = col[border[b]][border[a]];
+    }
+    for (Block& k : blocks) {
+      const std::size_t nk = k.index.size();
+      for (std::size_t i = 0; i < nk; ++i) {
+        for (std::size_t j = 0; j < nk; ++j) k.lu[i * nk + j] = col[k.index[j]][k.index[i]];
+        for (std::size_t b = 0; b < nB; ++b) k.X[i * nB + b] = col[border[b]][k.index[i]];
+      }
+      for (std::size_t a = 0; a < nB; ++a) {
+        for (std::size_t j = 0; j < nk; ++j) k.M_Bk[a * nk + j] = col[k.index[j]][border[a]];
+      }
+      if (!lu_factor(k.lu.data(), nk, k.piv.data())) return SUNLS_LUFACT_FAIL;
+      for (std::size_t b = 0; b < nB; ++b) lu_solve(k.lu.data(), nk, k.piv.data(), k.X.data() + b, nB);
+      for (std::size_t a = 0; a < nB; ++a) {
+        for (std::size_t b = 0; b < nB; ++b) {
+          double s = 0;
+          for (std::size_t j = 0; j < nk; ++j) s += k.M_Bk[a * nk + j] * k.X[j * nB + b];
+          S[a * nB + b] -= s;
+        }
+      }
+    }
+    if (nB > 0 && !lu_factor(S.data(), nB, piv_S.data())) return SUNLS_LUFACT_FAIL;
+    return SUNLS_SUCCESS;
+  }
+
+  void solve(const double* b, double* x) {
+    const std::size_t nB = border.size();
+    for (std::size_t a = 0; a < nB; ++a) r[a] = b[border[a]];
+    std::size_t offset = 0;
+    for (Block& k : blocks) {
+      const std::size_t nk = k.index.size();
+      double* ck = c.data() + offset;
+      for (std::size_t i = 0; i < nk; ++i) ck[i] = b[k.index[i]];
+      lu_solve(k.lu.data(), nk, k.piv.data(), ck, 1);
+      for (std::size_t a = 0; a < nB; ++a) {
+        double s = 0;
+        for (std::size_t j = 0; j < nk; ++j) s += k.M_Bk[a * nk + j] * ck[j];
+        r[a] -= s;
+      }
+      offset += nk;
+    }
+    if (nB > 0) lu_solve(S.data(), nB, piv_S.data(), r.data(), 1);
+    offset = 0;
+    for (Block& k : blocks) {
+      const std::size_t nk = k.index.size();
+      const double* ck = c.data() + offset;
+      for (std::size_t i = 0; i < nk; ++i) {
+        double s = ck[i];
+        for (std::size_t a = 0; a < nB; ++a) s -= k.X[i * nB + a] * r[a];
+        x[k.index[i]] = s;
+      }
+      offset += nk;
+    }
+    for (std::size_t a = 0; a < nB; ++a) x[border[a]] = r[a];
+  }
+};
+
+}  // namespace detail
+
 struct Integrator::Impl {
   OdeSystem* system = nullptr;
   std::size_t n = 0;
@@ -31,6 +185,7 @@ struct Integrator::Impl {
   N_Vector slope = nullptr;     ///< scratch: the interpolant's derivative for the event functions
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
+  std::unique_ptr<detail::BlockSolver> block;  ///< the solver's content if jacobian_blocks
   void* cvode = nullptr;
   double t = 0;
   std::vector<int> roots;
@@ -187,6 +342,33 @@ int jacobian_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void*
   }
 }
 
+// The block-bordered direct solver as a SUNLinearSolver: CVODE forms
+// M = I - gamma J in the dense matrix and asks for setup and solves.
+SUNLinearSolver_Type block_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID block_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int block_setup(SUNLinearSolver S, SUNMatrix A) { return static_cast<detail::BlockSolver*>(S->content)->setup(A); }
+int block_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  static_cast<detail::BlockSolver*>(S->content)->solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+  return SUNLS_SUCCESS;
+}
+int block_free(SUNLinearSolver S) {
+  S->content = nullptr;  // owned by the Impl
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver make_block_solver(Integrator::Impl& m, SUNContext context) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(context);
+  if (S == nullptr) return nullptr;
+  S->ops->gettype = block_type;
+  S->ops->getid = block_id;
+  S->ops->setup = block_setup;
+  S->ops->solve = block_solve;
+  S->ops->free = block_free;
+  S->content = m.block.get();
+  return S;
+}
+
 void error_handler(int /*code*/, const char* module, const char* function, char* msg, void* user_data) {
   impl_of(user_data).message = fmt::format("({} {}: {})", module, function, msg);
 }
@@ -237,7 +419,16 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
   m.check(CVodeSetUserData(m.cvode, &m), "CVodeSetUserData");
   m.check(CVodeSVtolerances(m.cvode, options.relative_tolerance, m.abstol), "CVodeSVtolerances");
   m.matrix = SUNDenseMatrix(n, n, m.context);
-  m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  if (options.jacobian_blocks.empty()) {
+    m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  } else {
+    if (options.jacobian_blocks.size() != m.n) {
+      throw InputError(fmt::format("time integration: {} Jacobian block entries for {} states",
+                                   options.jacobian_blocks.size(), m.n));
+    }
+    m.block = std::make_unique<detail::BlockSolver>(options.jacobian_blocks);
+    m.solver = make_block_solver(m, m.context);
+  }
   if (m.matrix == nullptr || m.solver == nullptr) throw NumericalError("time integration: dense solver setup failed");
   m.check(CVodeSetLinearSolver(m.cvode, m.solver, m.matrix), "CVodeSetLinearSolver");
   if (m.coupled < m.n) m.check(CVodeSetJacFn(m.cvode, jacobian_callback), "CVodeSetJacFn");

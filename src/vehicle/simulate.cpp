@@ -128,6 +128,14 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
     if (!std::isfinite(max_step)) max_step = 0.01;
   }
   io.max_step_s = max_step;
+  // Each station's wheel and unit couple only with themselves and the hull:
+  // the Newton matrix by blocks bordered by the hull's four states.
+  io.jacobian_blocks.assign(n, IntegratorOptions::kBorder);
+  for (std::size_t j = 0; j < N; ++j) {
+    io.jacobian_blocks[wheel_index(j)] = j;
+    io.jacobian_blocks[wheel_rate_index(j)] = j;
+    for (std::size_t k = 0; k < v.unit_states; ++k) io.jacobian_blocks[unit_index(v, j) + k] = j;
+  }
   io.root_count = sys.root_count();
 
   std::vector<double> y = eq.y;

@@ -62,6 +62,38 @@ std::vector<double> run_to(Integrator& integ, double t_end, std::vector<double>*
   return {integ.state().begin(), integ.state().end()};
 }
 
+// A stiff linear system of three blocks {a_k, b_k} bordered by one shared
+// state u, coupled both ways, with the manufactured solution a_k = cos(t + k),
+// b_k = sin(2 t + k), u = exp(-t / 2): f(t, y) = A (y - y*(t)) + y*'(t).
+// Layout a0 u b0 a1 b1 a2 b2 (the border inside, not last).
+class Bordered final : public OdeSystem {
+ public:
+  static constexpr std::size_t kU = 1;
+  static std::size_t a(std::size_t k) { return k == 0 ? 0 : 1 + 2 * k; }
+  static std::size_t b(std::size_t k) { return k == 0 ? 2 : 2 + 2 * k; }
+  static std::vector<double> exact(double t) {
+    std::vector<double> y(7);
+    for (std::size_t k = 0; k < 3; ++k) {
+      y[a(k)] = std::cos(t + static_cast<double>(k));
+      y[b(k)] = std::sin(2.0 * t + static_cast<double>(k));
+    }
+    y[kU] = std::exp(-0.5 * t);
+    return y;
+  }
+  void rhs(double t, std::span<const double> y, std::span<double> ydot) override {
+    const std::vector<double> e = exact(t);
+    const auto d = [&](std::size_t i) { return y[i] - e[i]; };
+    double sum = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double kk = static_cast<double>(k);
+      ydot[a(k)] = -1e4 * d(a(k)) + 50.0 * d(b(k)) + 3.0 * d(kU) - std::sin(t + kk);
+      ydot[b(k)] = -20.0 * d(b(k)) + d(a(k)) + 2.0 * std::cos(2.0 * t + kk);
+      sum += 0.5 * d(a(k));
+    }
+    ydot[kU] = -2.0 * d(kU) + sum - 0.5 * e[kU];
+  }
+};
+
 }  // namespace
 
 static_assert(!std::is_copy_constructible_v<Integrator>, "an integrator owns its CVODE memory");
@@ -191,4 +223,24 @@ TEST(Integrator, BadOptionsAreRefused) {
   EXPECT_THROW(Integrator(sys, options(1e-6, 1, 1e-8), 0.0, y0), InputError);  // one tolerance for two states
   EXPECT_THROW(Integrator(sys, options(0.0, 2, 1e-8), 0.0, y0), InputError);
   EXPECT_THROW(Integrator(sys, options(1e-6, 2, -1.0), 0.0, y0), InputError);
+}
+
+TEST(Integrator, BlockBorderedSolverFollowsTheClosedForm) {
+  Bordered sys;
+  const std::vector<double> y0 = Bordered::exact(0.0);
+  IntegratorOptions o = options(1e-8, 7, 1e-10);
+  Integrator dense(sys, o, 0.0, y0);
+  const std::vector<double> yd = run_to(dense, 5.0);
+  o.jacobian_blocks = {0, IntegratorOptions::kBorder, 0, 7, 7, 3, 3};
+  Integrator block(sys, o, 0.0, y0);
+  const std::vector<double> yb = run_to(block, 5.0);
+  const std::vector<double> e = Bordered::exact(5.0);
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    EXPECT_NEAR(yb[i], e[i], 1e-6) << "component " << i;
+    EXPECT_NEAR(yd[i], e[i], 1e-6) << "component " << i;
+  }
+  // The same Newton systems solved exactly either way: about the same steps.
+  EXPECT_NEAR(static_cast<double>(block.steps()), static_cast<double>(dense.steps()), 0.05 * dense.steps());
+  o.jacobian_blocks.pop_back();
+  EXPECT_THROW(Integrator(sys, o, 0.0, y0), InputError);
 }

@@ -64,6 +64,16 @@ struct IntegratorOptions {
   /// (integrals of f's components that f does not read), whose Jacobian
   /// columns are zero and are not differenced. 0: all.
   std::size_t coupled_states = 0;
+  /// The Jacobian's structure, for a system of loosely coupled parts (empty:
+  /// dense, the default). One entry per component of y: the block it belongs
+  /// to (any numbers), or kBorder for a component that may couple with all.
+  /// df_i/dy_k must be zero unless i and k share a block or either is a
+  /// border component. The Newton matrix is then factored block by block with
+  /// the Schur complement of the border (partial pivoting inside each block
+  /// and inside the complement) instead of as one dense matrix; the Jacobian
+  /// itself is still formed densely.
+  std::vector<std::size_t> jacobian_blocks;
+  static constexpr std::size_t kBorder = static_cast<std::size_t>(-1);
 };
 
 /// The complete solver-visible state at a point: restore() continues from it.
