@@ -175,6 +175,8 @@ struct Integrator::Impl {
   OdeSystem* system = nullptr;
   std::size_t n = 0;
   std::size_t coupled = 0;
+  bool system_jacobian = false;  ///< the system forms the Jacobian (OdeSystem::jacobian)
+  std::vector<double> increments;  ///< the Jacobian's difference increments
   std::size_t root_count = 0;
   IntegratorOptions options;
   SUNContext context = nullptr;
@@ -304,8 +306,9 @@ int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
   }
 }
 
-// The difference-quotient Jacobian of CVODE's dense solver (cvLsDenseDQJac),
-// on the coupled columns only: the quadrature columns are zero.
+// The difference-quotient Jacobian of CVODE's dense solver (cvLsDenseDQJac):
+// its increments, on the coupled columns only (the quadrature columns are
+// zero), or formed by the system itself (OdeSystem::jacobian) from them.
 int jacobian_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data, N_Vector, N_Vector,
                       N_Vector) {
   Integrator::Impl& impl = impl_of(user_data);
@@ -322,16 +325,24 @@ int jacobian_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void*
     const std::span<const double> f0 = impl.view(fy);
     const std::span<double> f1 = impl.view(impl.ftemp);
     const std::span<const double> w = impl.view(impl.ewt);
+    impl.increments.resize(impl.n);
+    for (std::size_t j = 0; j < impl.n; ++j) impl.increments[j] = std::max(srur * std::fabs(yv[j]), min_inc / w[j]);
     SUNMatZero(J);
-    for (std::size_t j = 0; j < impl.coupled; ++j) {
-      const double saved = yv[j];
-      const double inc = std::max(srur * std::fabs(saved), min_inc / w[j]);
-      yv[j] = saved + inc;
-      impl.system->rhs(t, yv, f1);
-      yv[j] = saved;
-      sunrealtype* col = SUNDenseMatrix_Column(J, static_cast<sunindextype>(j));
-      const double inv = 1.0 / inc;
-      for (std::size_t i = 0; i < impl.n; ++i) col[i] = (f1[i] - f0[i]) * inv;
+    sunrealtype** cols = SUNDenseMatrix_Cols(J);
+    const bool formed = impl.system_jacobian &&
+                        impl.system->jacobian(t, yv, f0, impl.increments,
+                                              [cols](std::size_t i, std::size_t k, double v) { cols[k][i] = v; });
+    if (!formed) {
+      for (std::size_t j = 0; j < impl.coupled; ++j) {
+        const double saved = yv[j];
+        const double inc = impl.increments[j];
+        yv[j] = saved + inc;
+        impl.system->rhs(t, yv, f1);
+        yv[j] = saved;
+        sunrealtype* col = cols[j];
+        const double inv = 1.0 / inc;
+        for (std::size_t i = 0; i < impl.n; ++i) col[i] = (f1[i] - f0[i]) * inv;
+      }
     }
     for (const double v : std::span<const double>(SUNDenseMatrix_Data(J), impl.n * impl.n)) {
       if (!std::isfinite(v)) return 1;
@@ -431,7 +442,8 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
   }
   if (m.matrix == nullptr || m.solver == nullptr) throw NumericalError("time integration: dense solver setup failed");
   m.check(CVodeSetLinearSolver(m.cvode, m.solver, m.matrix), "CVodeSetLinearSolver");
-  if (m.coupled < m.n) m.check(CVodeSetJacFn(m.cvode, jacobian_callback), "CVodeSetJacFn");
+  m.system_jacobian = system.has_jacobian();
+  if (m.coupled < m.n || m.system_jacobian) m.check(CVodeSetJacFn(m.cvode, jacobian_callback), "CVodeSetJacFn");
   if (options.max_step_s > 0.0) m.check(CVodeSetMaxStep(m.cvode, options.max_step_s), "CVodeSetMaxStep");
   m.check(CVodeSetMaxHnilWarns(m.cvode, -1), "CVodeSetMaxHnilWarns");
   if (m.root_count > 0) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <functional>
 #include <limits>
 
 #include "isusim/core/error.h"
@@ -56,6 +57,53 @@ class VehicleSystem final : public OdeSystem {
     }
   }
 
+  bool has_jacobian() const override { return true; }
+
+  // The difference quotients by groups: a station's rows depend only on its
+  // own states and the hull's, so the k-th state of every station is
+  // perturbed at once; the hull's accelerations are sums of the stations'
+  // forces, whose differences the evaluation gives per station. The hull's
+  // four columns one by one: 1 + (2 + unit states) + 4 evaluations of f
+  // instead of one per state.
+  bool jacobian(double t, std::span<const double> y, std::span<const double> f0, std::span<const double> inc,
+                const std::function<void(std::size_t, std::size_t, double)>& set) override {
+    const std::size_t n = v_.size;
+    const std::size_t local = 2 + v_.unit_states;
+    const VehicleParams& p = v_.config.vehicle;
+    const double c = std::cos(y[kPitch]);
+    yp_.assign(y.begin(), y.end());
+    evaluate_at(t, y, base_);
+    const auto index = [&](std::size_t j, std::size_t k) {
+      return k == 0 ? wheel_index(j) : k == 1 ? wheel_rate_index(j) : unit_index(v_, j) + (k - 2);
+    };
+    for (std::size_t k = 0; k < local; ++k) {
+      for (std::size_t j = 0; j < v_.stations; ++j) yp_[index(j, k)] += inc[index(j, k)];
+      evaluate_at(t, yp_, scratch_);
+      for (std::size_t j = 0; j < v_.stations; ++j) {
+        const std::size_t col = index(j, k);
+        const double inv = 1.0 / inc[col];
+        for (std::size_t r = 0; r < local; ++r) {
+          const std::size_t row = index(j, r);
+          set(row, col, (scratch_.ydot[row] - f0[row]) * inv);
+        }
+        const StationOutputs& a = scratch_.stations[j];
+        const StationOutputs& b = base_.stations[j];
+        const double dF = v_.sides * ((a.unit_force_N + a.stop_force_N) - (b.unit_force_N + b.stop_force_N)) * inv;
+        set(kHeaveRate, col, dF / p.sprung_mass_kg);
+        set(kPitchRate, col, dF * p.stations_m[j] * c / p.pitch_inertia_kg_m2);
+        yp_[col] = y[col];
+      }
+    }
+    for (const std::size_t col : {kHeave, kPitch, kHeaveRate, kPitchRate}) {
+      yp_[col] = y[col] + inc[col];
+      evaluate_at(t, yp_, scratch_);
+      yp_[col] = y[col];
+      const double inv = 1.0 / inc[col];
+      for (std::size_t row = 0; row < n; ++row) set(row, col, (scratch_.ydot[row] - f0[row]) * inv);
+    }
+    return true;
+  }
+
   UnitRates rates_of(std::span<const double> ydot, std::size_t j) const {
     const std::size_t k = unit_index(v_, j);
     return UnitRates{ydot[k], ydot[k + 1], v_.unit_states == 3 ? ydot[k + 2] : 0.0};
@@ -69,6 +117,8 @@ class VehicleSystem final : public OdeSystem {
   const Excitation& ex_;
   std::size_t roots_per_station_;
   VehicleEvaluation scratch_;
+  VehicleEvaluation base_;
+  std::vector<double> yp_;
 };
 
 struct Powers {

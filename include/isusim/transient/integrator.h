@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -53,6 +54,18 @@ class OdeSystem {
   /// reported. A function exactly zero where the integration (re)starts is
   /// not an event there.
   virtual void roots(double /*t*/, std::span<const double> /*y*/, SolutionRate& /*rate*/, std::span<double> /*g*/) {}
+  /// A system that knows which components its f's components depend on may
+  /// form the difference-quotient Jacobian itself with fewer evaluations of f
+  /// (several columns from one perturbed evaluation): J(i, k) ~ (f_i(y + inc_k
+  /// e_k) - f0_i) / inc_k with the integrator's increments `inc` (CVODE's
+  /// rule), written by set(i, k, value) into a matrix that is zero elsewhere.
+  /// Returns false (the default) to leave it to the integrator.
+  virtual bool jacobian(double /*t*/, std::span<const double> /*y*/, std::span<const double> /*f0*/,
+                        std::span<const double> /*inc*/, const std::function<void(std::size_t, std::size_t, double)>& /*set*/) {
+    return false;
+  }
+  /// Whether jacobian() forms the Jacobian (asked once, at construction).
+  virtual bool has_jacobian() const { return false; }
 };
 
 struct IntegratorOptions {
