@@ -16,6 +16,14 @@
 using namespace isusim;
 using namespace isusim::terrain;
 
+namespace {
+Course class_e_50m() {
+  CourseOptions o;
+  o.length_m = 50.0;
+  return make_course("iso8608:E", o);
+}
+}  // namespace
+
 TEST(Profile, InterpolatesLinearlyAndIsFlatBeyondTheEnds) {
   const Profile p({0.0, 1.0, 3.0}, {0.0, 2.0, 1.0});
   EXPECT_DOUBLE_EQ(p.height(0.5), 1.0);
@@ -51,11 +59,7 @@ TEST(Profile, AverageOverATriangleIsItsArea) {
 }
 
 TEST(Profile, SlopeIsTheDerivativeOfTheAverage) {
-  const Course c = make_course("iso8608:E", [] {
-    CourseOptions o;
-    o.length_m = 50.0;
-    return o;
-  }());
+  const Course c = class_e_50m();
   const double L = 0.27, h = 1e-6;
   for (double x = 3.0; x < 45.0; x += 1.713) {
     const double fd = (c.profile.mean_height(x + h, L) - c.profile.mean_height(x - h, L)) / (2.0 * h);
@@ -153,11 +157,7 @@ TEST(Profile, SmoothAverageOfAClampedCubicIsItsClosedForm) {
 // slope is continuous (the piecewise-linear average's jumps there by the
 // change of the segments' slopes over L).
 TEST(Profile, SmoothAverageHasNoKinkWhereAKnotCrossesThePadEdge) {
-  const Course c = make_course("iso8608:E", [] {
-    CourseOptions o;
-    o.length_m = 50.0;
-    return o;
-  }());
+  const Course c = class_e_50m();
   const double L = 0.25, e = 1e-6;
   const std::vector<double>& xk = c.profile.x_m();
   double jump_linear = 0, jump_smooth = 0;

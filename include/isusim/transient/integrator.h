@@ -1,6 +1,7 @@
 // Stiff time integration with SUNDIALS CVODE (BDF, Newton iteration, dense
-// linear algebra), apart from any physics: a system y' = f(t, y) with event
-// functions g(t, y) (docs/model.md §11, "Integration").
+// linear algebra, or by blocks bordered by shared states for a system of
+// loosely coupled parts), apart from any physics: a system y' = f(t, y) with
+// event functions g(t, y) (docs/model.md §11, "Integration").
 //
 // An Integrator owns its SUNContext and CVODE memory (RAII, no globals, not
 // copyable); several live independently in one process. It advances one
