@@ -1,6 +1,7 @@
 // Stiff time integration with SUNDIALS CVODE (BDF, Newton iteration, dense
-// linear algebra), apart from any physics: a system y' = f(t, y) with event
-// functions g(t, y) (docs/model.md §11, "Integration").
+// linear algebra, or by blocks bordered by shared states for a system of
+// loosely coupled parts), apart from any physics: a system y' = f(t, y) with
+// event functions g(t, y) (docs/model.md §11, "Integration").
 //
 // An Integrator owns its SUNContext and CVODE memory (RAII, no globals, not
 // copyable); several live independently in one process. It advances one
@@ -24,6 +25,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -53,6 +55,18 @@ class OdeSystem {
   /// reported. A function exactly zero where the integration (re)starts is
   /// not an event there.
   virtual void roots(double /*t*/, std::span<const double> /*y*/, SolutionRate& /*rate*/, std::span<double> /*g*/) {}
+  /// A system that knows which components its f's components depend on may
+  /// form the difference-quotient Jacobian itself with fewer evaluations of f
+  /// (several columns from one perturbed evaluation): J(i, k) ~ (f_i(y + inc_k
+  /// e_k) - f0_i) / inc_k with the integrator's increments `inc` (CVODE's
+  /// rule), written by set(i, k, value) into a matrix that is zero elsewhere.
+  /// Returns false (the default) to leave it to the integrator.
+  virtual bool jacobian(double /*t*/, std::span<const double> /*y*/, std::span<const double> /*f0*/,
+                        std::span<const double> /*inc*/, const std::function<void(std::size_t, std::size_t, double)>& /*set*/) {
+    return false;
+  }
+  /// Whether jacobian() forms the Jacobian (asked once, at construction).
+  virtual bool has_jacobian() const { return false; }
 };
 
 struct IntegratorOptions {
@@ -70,6 +84,16 @@ struct IntegratorOptions {
   /// and the same steps (a test compares), at a fraction of the instructions
   /// for a system of a few states.
   bool small_vector_kernels = false;
+  /// The Jacobian's structure, for a system of loosely coupled parts (empty:
+  /// dense, the default). One entry per component of y: the block it belongs
+  /// to (any numbers), or kBorder for a component that may couple with all.
+  /// df_i/dy_k must be zero unless i and k share a block or either is a
+  /// border component. The Newton matrix is then factored block by block with
+  /// the Schur complement of the border (partial pivoting inside each block
+  /// and inside the complement) instead of as one dense matrix; the Jacobian
+  /// itself is still formed densely.
+  std::vector<std::size_t> jacobian_blocks;
+  static constexpr std::size_t kBorder = static_cast<std::size_t>(-1);
 };
 
 /// The complete solver-visible state at a point: restore() continues from it.
