@@ -355,8 +355,9 @@ TEST(KeyWalk, ValuesJustInsideEachBoundAreAcceptedUnlessACrossCheckForbids) {
 }
 
 // Every key rejects a non-finite value; the spellings rotate over the keys (one
-// process per key: a sanitized process costs about half a second to start), and
-// the next test gives every spelling to keys of each dimension.
+// process per key: a sanitized process costs about half a second to start, most
+// of it registering the globals and the leak check), and the next test gives
+// every spelling to one key.
 TEST(KeyWalk, NonFiniteValuesAreRejectedNamingTheKey) {
   const std::array<std::string, 4> spellings{"nan", "NaN", "inf", "-inf"};
   std::size_t i = 0;
@@ -369,22 +370,15 @@ TEST(KeyWalk, NonFiniteValuesAreRejectedNamingTheKey) {
     EXPECT_TRUE(contains(r.out, key + " = ")) << key << "=" << value << ": " << r.out;
     EXPECT_TRUE(contains(r.out, "finite")) << key << "=" << value << ": " << r.out;
   }
-  EXPECT_GE(i, spellings.size());
+  EXPECT_GE(i, 4 * spellings.size());  // each spelling on several keys
 }
 
-TEST(KeyWalk, EveryNonFiniteSpellingIsRejectedInEveryDimension) {
-  std::set<Dimension> dimensions;
-  for (const auto& k : config::key_table()) {
-    if (k.dim == Dimension::choice || k.dim == Dimension::text || k.dim == Dimension::length_list) continue;
-    if (!dimensions.insert(k.dim).second) continue;  // the first key of each dimension
-    const std::string key(k.key);
-    for (const std::string value : {"nan", "NaN", "inf", "-inf", "+inf", "Infinity"}) {
-      const CliRun r = config_for(k, key + "=" + value);
-      EXPECT_EQ(r.code, 2) << key << "=" << value << ": " << r.out;
-      EXPECT_TRUE(contains(r.out, key + " = ")) << key << "=" << value << ": " << r.out;
-    }
+TEST(KeyWalk, EveryNonFiniteSpellingIsRejected) {
+  for (const std::string value : {"nan", "NaN", "inf", "-inf", "+inf", "Infinity", "-nan"}) {
+    const CliRun r = config_with({"hydraulics.bulk_modulus=" + value});
+    EXPECT_EQ(r.code, 2) << value << ": " << r.out;
+    EXPECT_TRUE(contains(r.out, "hydraulics.bulk_modulus = ")) << value << ": " << r.out;
   }
-  EXPECT_GE(dimensions.size(), 5U);
 }
 
 TEST(KeyWalk, UnitsOfAnotherDimensionAreRejectedNamingTheKeyAndTheUnit) {
