@@ -284,6 +284,24 @@ std::vector<double> static_residual(const VehicleModel& v, const Excitation& ex,
   return r;
 }
 
+// d(static_residual)/dq by central differences (positions: 1 um, pitch: 1 urad); J[i][k].
+std::vector<std::vector<double>> static_residual_jacobian(const VehicleModel& v, const Excitation& ex,
+                                                          const std::vector<double>& q) {
+  const std::size_t n = q.size();
+  std::vector<std::vector<double>> J(n, std::vector<double>(n));
+  for (std::size_t k = 0; k < n; ++k) {
+    const double h = 1e-6;
+    std::vector<double> a = q;
+    std::vector<double> b = q;
+    a[k] += h;
+    b[k] -= h;
+    const std::vector<double> ra = static_residual(v, ex, a);
+    const std::vector<double> rb = static_residual(v, ex, b);
+    for (std::size_t i = 0; i < n; ++i) J[i][k] = (ra[i] - rb[i]) / (2.0 * h);
+  }
+  return J;
+}
+
 }  // namespace
 
 Equilibrium static_equilibrium(const VehicleModel& v, const Excitation& ex) {
@@ -307,18 +325,7 @@ Equilibrium static_equilibrium(const VehicleModel& v, const Excitation& ex) {
   };
   for (long it = 0; it < 100; ++it) {
     if (norm(r) <= 1e-10 * weight) break;
-    // The Jacobian by central differences (positions: 1 um, pitch: 1 urad).
-    std::vector<std::vector<double>> J(n, std::vector<double>(n));
-    for (std::size_t k = 0; k < n; ++k) {
-      const double h = 1e-6;
-      std::vector<double> a = q;
-      std::vector<double> b = q;
-      a[k] += h;
-      b[k] -= h;
-      const std::vector<double> ra = static_residual(v, ex, a);
-      const std::vector<double> rb = static_residual(v, ex, b);
-      for (std::size_t i = 0; i < n; ++i) J[i][k] = (ra[i] - rb[i]) / (2.0 * h);
-    }
+    std::vector<std::vector<double>> J = static_residual_jacobian(v, ex, q);
     std::vector<double> minus_r(n);
     for (std::size_t i = 0; i < n; ++i) minus_r[i] = -r[i];
     const std::vector<double> dq = solve_linear(J, minus_r);
@@ -425,19 +432,10 @@ ModesResult vehicle_modes(const VehicleModel& v) {
   for (std::size_t j = 0; j < v.stations; ++j) q0[2 + j] = eq.y[wheel_index(j)];
   // K = -d(generalised forces)/dq, with the wheel rows of all `sides` wheels of a station.
   ModesResult out;
-  out.stiffness.assign(n, std::vector<double>(n, 0.0));
-  for (std::size_t k = 0; k < n; ++k) {
-    const double h = 1e-6;
-    std::vector<double> a = q0;
-    std::vector<double> b = q0;
-    a[k] += h;
-    b[k] -= h;
-    const std::vector<double> ra = static_residual(v, flat, a);
-    const std::vector<double> rb = static_residual(v, flat, b);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double scale = i >= 2 ? v.sides : 1.0;
-      out.stiffness[i][k] = -scale * (ra[i] - rb[i]) / (2.0 * h);
-    }
+  out.stiffness = static_residual_jacobian(v, flat, q0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double scale = i >= 2 ? v.sides : 1.0;
+    for (double& K_ik : out.stiffness[i]) K_ik *= -scale;
   }
   // Symmetric by construction of the physics; the differences' noise is averaged out.
   for (std::size_t i = 0; i < n; ++i) {
