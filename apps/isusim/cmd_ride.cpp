@@ -24,17 +24,40 @@ StudyProgress progress_of(Progress& p) {
 
 constexpr const char* kSpeedsHelp = "speeds FROM:TO:COUNT (linear, both ends) or a list A,B,..., e.g. \"10km/h:60km/h:11\"";
 
+// What the studies over many runs share: the speeds, the threads, the progress.
+struct RunOptions {
+  std::string speeds;
+  int threads = default_threads();
+  bool quiet = false;
+};
+
+void add_speeds_option(CLI::App* cmd, RunOptions& r) {
+  cmd->add_option("--speeds", r.speeds, kSpeedsHelp)->capture_default_str();
+}
+
+void add_threads_options(CLI::App* cmd, RunOptions& r, const std::string& over) {
+  cmd->add_option("--threads", r.threads, "worker threads over the " + over + " (default: all cores; results identical)");
+  cmd->add_flag("--quiet", r.quiet, "no progress on stderr");
+}
+
+// Runs a study with the progress shown (unless --quiet or --json) and writes its files.
+template <class Study>
+void run_with_progress(const CommonOptions& opts, const RunOptions& r, const char* command, Study study) {
+  Progress p(command, "runs", r.quiet || opts.json);
+  StudyResult out = study(progress_of(p));
+  p.finish();
+  finish(opts, command, out);
+}
+
 }  // namespace
 
 void add_ride_command(CLI::App& app) {
   auto opts = std::make_shared<CommonOptions>();
   auto course = std::make_shared<std::string>();
   auto text = std::make_shared<CourseOptionText>();
-  auto speeds = std::make_shared<std::string>("10km/h:60km/h:11");
+  auto run = std::make_shared<RunOptions>(RunOptions{"10km/h:60km/h:11"});
   auto record = std::make_shared<std::string>();
   auto modes = std::make_shared<bool>(false);
-  auto threads = std::make_shared<int>(default_threads());
-  auto quiet = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand(
       "ride", "the vehicle over a course at each speed: absorbed power, ISO 2631-1 Wk RMS and VDV, peak, pitch, "
               "per unit pressure, travel, stops, damper power; the ride-limiting speed (--modes: the undamped modes)");
@@ -42,11 +65,10 @@ void add_ride_command(CLI::App& app) {
   cmd->add_option("course", *course,
                   "iso8608:A..H, rms:LENGTH (e.g. rms:1.5in), halfround:HEIGHT or file:PATH (CSV x_m,z_m)");
   add_course_options(cmd, *text);
-  cmd->add_option("--speeds", *speeds, kSpeedsHelp)->capture_default_str();
+  add_speeds_option(cmd, *run);
   cmd->add_option("--record", *record, "also write the time series at this speed (record.csv), e.g. \"30 km/h\"");
   cmd->add_flag("--modes", *modes, "the undamped natural frequencies and mode shapes at static equilibrium instead");
-  cmd->add_option("--threads", *threads, "worker threads over the speeds (default: all cores; results identical)");
-  cmd->add_flag("--quiet", *quiet, "no progress on stderr");
+  add_threads_options(cmd, *run, "speeds");
   cmd->callback([=]() {
     const VehicleConfig c = load_config(*opts).resolve_vehicle();
     if (*modes) {
@@ -58,13 +80,11 @@ void add_ride_command(CLI::App& app) {
     const terrain::CourseSpec spec = terrain::parse_course(*course, "COURSE");
     if (!co.length_m && spec.kind != terrain::CourseKind::file) co.length_m = 500.0;
     const terrain::Course k = terrain::make_course(spec, co);
-    const std::vector<double> v = parse_quantity_range(*speeds, units::Dimension::velocity, "--speeds");
+    const std::vector<double> v = parse_quantity_range(run->speeds, units::Dimension::velocity, "--speeds");
     std::optional<double> rec;
     if (!record->empty()) rec = parse_option_quantity(*record, units::Dimension::velocity, "--record");
-    Progress p("ride", "runs", *quiet || opts->json);
-    StudyResult r = ride_study(c, k, v, *threads, rec, progress_of(p));
-    p.finish();
-    finish(*opts, "ride", r);
+    run_with_progress(*opts, *run, "ride",
+                      [&](const StudyProgress& p) { return ride_study(c, k, v, run->threads, rec, p); });
   });
 }
 
@@ -72,9 +92,7 @@ void add_ride_limit_command(CLI::App& app) {
   auto opts = std::make_shared<CommonOptions>();
   auto text = std::make_shared<CourseOptionText>();
   auto rms = std::make_shared<std::string>("0.5in:4in:8");
-  auto speeds = std::make_shared<std::string>("5km/h:60km/h:12");
-  auto threads = std::make_shared<int>(default_threads());
-  auto quiet = std::make_shared<bool>(false);
+  auto run = std::make_shared<RunOptions>(RunOptions{"5km/h:60km/h:12"});
   CLI::App* cmd = app.add_subcommand(
       "ride-limit", "the mobility curve: the ride-limiting speed (absorbed power = ride.absorbed_power_limit) "
                     "against the RMS roughness of RMS courses");
@@ -82,45 +100,37 @@ void add_ride_limit_command(CLI::App& app) {
   add_course_options(cmd, *text);
   cmd->add_option("--rms", *rms, "detrended RMS elevations FROM:TO:COUNT or a list, e.g. \"0.5in:4in:8\"")
       ->capture_default_str();
-  cmd->add_option("--speeds", *speeds, kSpeedsHelp)->capture_default_str();
-  cmd->add_option("--threads", *threads, "worker threads over the runs (default: all cores; results identical)");
-  cmd->add_flag("--quiet", *quiet, "no progress on stderr");
+  add_speeds_option(cmd, *run);
+  add_threads_options(cmd, *run, "runs");
   cmd->callback([=]() {
     const VehicleConfig c = load_config(*opts).resolve_vehicle();
     terrain::CourseOptions co = parse_course_options(*text);
     if (!co.length_m) co.length_m = 500.0;
     const std::vector<double> r = parse_quantity_range(*rms, units::Dimension::length, "--rms");
-    const std::vector<double> v = parse_quantity_range(*speeds, units::Dimension::velocity, "--speeds");
-    Progress p("ride-limit", "runs", *quiet || opts->json);
-    StudyResult out = ride_limit_study(c, r, v, co, *threads, progress_of(p));
-    p.finish();
-    finish(*opts, "ride-limit", out);
+    const std::vector<double> v = parse_quantity_range(run->speeds, units::Dimension::velocity, "--speeds");
+    run_with_progress(*opts, *run, "ride-limit",
+                      [&](const StudyProgress& p) { return ride_limit_study(c, r, v, co, run->threads, p); });
   });
 }
 
 void add_obstacle_command(CLI::App& app) {
   auto opts = std::make_shared<CommonOptions>();
   auto heights = std::make_shared<std::string>("4in:12in:5");
-  auto speeds = std::make_shared<std::string>("5km/h:40km/h:8");
-  auto threads = std::make_shared<int>(default_threads());
-  auto quiet = std::make_shared<bool>(false);
+  auto run = std::make_shared<RunOptions>(RunOptions{"5km/h:40km/h:8"});
   CLI::App* cmd = app.add_subcommand(
       "obstacle", "half-round obstacles: the driver's peak acceleration (30 Hz low-pass) against speed per height and "
                   "the speed at which it reaches ride.shock_limit");
   add_common_options(cmd, *opts);
   cmd->add_option("--heights", *heights, "half-round heights FROM:TO:COUNT or a list, e.g. \"4in:12in:5\"")
       ->capture_default_str();
-  cmd->add_option("--speeds", *speeds, kSpeedsHelp)->capture_default_str();
-  cmd->add_option("--threads", *threads, "worker threads over the runs (default: all cores; results identical)");
-  cmd->add_flag("--quiet", *quiet, "no progress on stderr");
+  add_speeds_option(cmd, *run);
+  add_threads_options(cmd, *run, "runs");
   cmd->callback([=]() {
     const VehicleConfig c = load_config(*opts).resolve_vehicle();
     const std::vector<double> h = parse_quantity_range(*heights, units::Dimension::length, "--heights");
-    const std::vector<double> v = parse_quantity_range(*speeds, units::Dimension::velocity, "--speeds");
-    Progress p("obstacle", "runs", *quiet || opts->json);
-    StudyResult out = obstacle_study(c, h, v, *threads, progress_of(p));
-    p.finish();
-    finish(*opts, "obstacle", out);
+    const std::vector<double> v = parse_quantity_range(run->speeds, units::Dimension::velocity, "--speeds");
+    run_with_progress(*opts, *run, "obstacle",
+                      [&](const StudyProgress& p) { return obstacle_study(c, h, v, run->threads, p); });
   });
 }
 
