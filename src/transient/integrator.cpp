@@ -459,6 +459,38 @@ void install(N_Vector v) {
   v->ops->nvscaleaddmulti = scale_add_multi;
 }
 
+// The dense Newton matrix's copy and I + c A (CVODE's every setup: the saved
+// Jacobian into the matrix, then scaled) over the contiguous storage instead
+// of SUNDIALS' element-by-element column loops: the same products and sums,
+// so the same bits; a clone (the saved Jacobian) gets the same operations.
+int matrix_copy(SUNMatrix A, SUNMatrix B) {
+  std::copy_n(SM_DATA_D(A), SM_LDATA_D(A), SM_DATA_D(B));
+  return SUNMAT_SUCCESS;
+}
+
+int matrix_scale_add_identity(sunrealtype c, SUNMatrix A) {
+  sunrealtype* a = SM_DATA_D(A);
+  const sunindextype size = SM_LDATA_D(A);
+  for (sunindextype k = 0; k < size; ++k) a[k] *= c;
+  const sunindextype rows = SM_ROWS_D(A);
+  for (sunindextype j = 0; j < SM_COLUMNS_D(A) && j < rows; ++j) a[j * rows + j] += 1.0;
+  return SUNMAT_SUCCESS;
+}
+
+void install_matrix(SUNMatrix A);
+
+SUNMatrix matrix_clone(SUNMatrix A) {
+  SUNMatrix B = SUNMatClone_Dense(A);
+  if (B != nullptr) install_matrix(B);
+  return B;
+}
+
+void install_matrix(SUNMatrix A) {
+  A->ops->copy = matrix_copy;
+  A->ops->scaleaddi = matrix_scale_add_identity;
+  A->ops->clone = matrix_clone;
+}
+
 }  // namespace kernels
 
 // The block-bordered direct solver as a SUNLinearSolver: CVODE forms
@@ -539,6 +571,7 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
   m.check(CVodeSetUserData(m.cvode, &m), "CVodeSetUserData");
   m.check(CVodeSVtolerances(m.cvode, options.relative_tolerance, m.abstol), "CVodeSVtolerances");
   m.matrix = SUNDenseMatrix(n, n, m.context);
+  if (options.small_vector_kernels && m.matrix != nullptr) kernels::install_matrix(m.matrix);
   if (options.jacobian_blocks.empty()) {
     m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
   } else {

@@ -114,13 +114,13 @@ void EnergyQuadrature::push(double t, const std::array<double, 5>& p) {
   ++count_;
 }
 
-bool EnergyQuadrature::add_from_history(double b, const std::array<double, 5>& pb) {
-  constexpr std::size_t K = kHistory + 1;  // the interpolation points: the history and b
-  if (count_ < kHistory) return false;
-  // The points' times from a = t_[kHistory - 1] (the step is [0, h]).
-  const double a = t_[kHistory - 1];
+bool quartic_quadrature_weights(std::span<const double, kQuarticHistory> t, double b,
+                                std::array<double, kQuarticHistory + 1>& w) {
+  constexpr std::size_t K = kQuarticHistory + 1;  // the interpolation points: the history and b
+  // The points' times from a = t[kQuarticHistory - 1] (the step is [0, h]).
+  const double a = t[kQuarticHistory - 1];
   std::array<double, K> x{};
-  for (std::size_t i = 0; i < kHistory; ++i) x[i] = t_[i] - a;
+  for (std::size_t i = 0; i < kQuarticHistory; ++i) x[i] = t[i] - a;
   const double h = b - a;
   x[K - 1] = h;
   for (std::size_t i = 0; i + 2 < K; ++i) {
@@ -133,7 +133,7 @@ bool EnergyQuadrature::add_from_history(double b, const std::array<double, 5>& p
   const std::array<double, 3> nodes{(0.5 - c) * h, 0.5 * h, (0.5 + c) * h};
   const std::array<double, 3> weights{5.0 / 18.0 * h, 8.0 / 18.0 * h, 5.0 / 18.0 * h};
   // w_i = sum_g weight_g prod_{j != i} (node_g - x_j) / prod_{j != i} (x_i - x_j).
-  std::array<double, K> w{};
+  w.fill(0.0);
   for (std::size_t g = 0; g < nodes.size(); ++g) {
     std::array<double, K> d{};
     for (std::size_t j = 0; j < K; ++j) d[j] = nodes[g] - x[j];
@@ -152,8 +152,15 @@ bool EnergyQuadrature::add_from_history(double b, const std::array<double, 5>& p
     }
     w[i] /= den;
   }
+  return true;
+}
+
+bool EnergyQuadrature::add_from_history(double b, const std::array<double, 5>& pb) {
+  if (count_ < kHistory) return false;
+  std::array<double, kHistory + 1> w{};
+  if (!quartic_quadrature_weights(t_, b, w)) return false;
   for (std::size_t k = 0; k < pb.size(); ++k) {
-    double sum = w[K - 1] * pb[k];
+    double sum = w[kHistory] * pb[k];
     for (std::size_t i = 0; i < kHistory; ++i) sum += w[i] * p_[i][k];
     energy.J[k] += sum;
   }

@@ -1,6 +1,7 @@
 #include "isusim/vehicle/simulate.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <functional>
@@ -121,20 +122,83 @@ class VehicleSystem final : public OdeSystem {
   std::vector<double> yp_;
 };
 
-struct Powers {
-  std::array<double, 5> W{};  // ground, recoil, unit, pad, stop
-  std::vector<double> damper_W;  // per station, one unit
-  static Powers of(const VehicleModel& v, const VehicleEvaluation& e) {
-    const VehiclePowers p = vehicle_powers(v, e);
-    Powers out;
-    out.W = {p.ground_W, p.recoil_W, p.unit_dissipation_W, p.pad_dissipation_W, p.stop_dissipation_W};
-    out.damper_W.resize(v.stations);
-    for (std::size_t j = 0; j < v.stations; ++j) {
-      out.damper_W[j] = v.isu() ? e.stations[j].unit.powers.damper_W
-                                : v.linear_damping_N_s_m * e.stations[j].W_D_dot_m_s * e.stations[j].W_D_dot_m_s;
-    }
-    return out;
+// The powers the energies integrate, flat: ground, recoil, unit, pad and stop
+// (VehiclePowers), then one unit's damper per station.
+constexpr std::size_t kVehiclePowers = 5;
+
+void powers_of(const VehicleModel& v, const VehicleEvaluation& e, std::vector<double>& out) {
+  const VehiclePowers p = vehicle_powers(v, e);
+  out.resize(kVehiclePowers + v.stations);
+  out[0] = p.ground_W;
+  out[1] = p.recoil_W;
+  out[2] = p.unit_dissipation_W;
+  out[3] = p.pad_dissipation_W;
+  out[4] = p.stop_dissipation_W;
+  for (std::size_t j = 0; j < v.stations; ++j) {
+    out[kVehiclePowers + j] = v.isu() ? e.stations[j].unit.powers.damper_W
+                                      : v.linear_damping_N_s_m * e.stations[j].W_D_dot_m_s * e.stations[j].W_D_dot_m_s;
   }
+}
+
+// The energies along the solution from one return of the integrator to the
+// next (docs/model.md §14, "Energy balance"): over [a, b] the quartic through
+// the powers at b, at a and at the three returns before a where those lie on
+// one smooth piece (transient/unit_drive.h, quartic_quadrature_weights), else
+// Simpson's rule with the powers at the midpoint.
+class PowerQuadrature {
+ public:
+  void start(double t, const std::vector<double>& p) {
+    J.assign(p.size(), 0.0);
+    count_ = 0;
+    push(t, p);
+  }
+  /// A point where the powers may have a kink or jump (an event): nothing before it is used.
+  void cut() {
+    if (count_ > 1) {
+      std::swap(t_[0], t_[count_ - 1]);
+      std::swap(p_[0], p_[count_ - 1]);
+    }
+    count_ = 1;
+  }
+  /// Advances to b > time(), else only replaces the powers at time().
+  template <class Midpoint>
+  void advance(double b, const std::vector<double>& pb, Midpoint&& midpoint) {
+    const double a = t_[count_ - 1];
+    if (!(b > a)) {
+      p_[count_ - 1] = pb;
+      return;
+    }
+    std::array<double, kQuarticHistory + 1> w{};
+    if (count_ == kQuarticHistory && quartic_quadrature_weights(t_, b, w)) {
+      for (std::size_t k = 0; k < J.size(); ++k) {
+        double sum = w[kQuarticHistory] * pb[k];
+        for (std::size_t i = 0; i < kQuarticHistory; ++i) sum += w[i] * p_[i][k];
+        J[k] += sum;
+      }
+    } else {
+      const std::vector<double>& pm = midpoint(0.5 * (a + b));
+      const double h6 = (b - a) / 6.0;
+      for (std::size_t k = 0; k < J.size(); ++k) J[k] += h6 * (p_[count_ - 1][k] + 4.0 * pm[k] + pb[k]);
+    }
+    push(b, pb);
+  }
+  double time() const { return t_[count_ - 1]; }
+  std::vector<double> J;
+
+ private:
+  void push(double t, const std::vector<double>& p) {
+    if (count_ == kQuarticHistory) {
+      std::rotate(t_.begin(), t_.begin() + 1, t_.end());
+      std::rotate(p_.begin(), p_.begin() + 1, p_.end());
+      --count_;
+    }
+    t_[count_] = t;
+    p_[count_] = p;  // reuses the storage rotated out
+    ++count_;
+  }
+  std::array<double, kQuarticHistory> t_{};
+  std::array<std::vector<double>, kQuarticHistory> p_{};
+  std::size_t count_ = 0;
 };
 
 void check_finite(double t, std::span<const double> y) {
@@ -187,6 +251,7 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
     for (std::size_t k = 0; k < v.unit_states; ++k) io.jacobian_blocks[unit_index(v, j) + k] = j;
   }
   io.root_count = sys.root_count();
+  io.small_vector_kernels = true;  // the same bits as SUNDIALS' kernels, fewer instructions
 
   std::vector<double> y = eq.y;
   Integrator integ(sys, io, 0.0, y);
@@ -264,28 +329,22 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
     }
   };
 
-  // Energies: Simpson's rule between returns of the integrator (midpoint from the dense output).
-  std::array<double, 5> J{};
-  std::vector<double> damper_J(N, 0.0);
   std::vector<double> ym(n);
   VehicleEvaluation em;
+  std::vector<double> powers;
+  std::vector<double> powers_mid;
+  const auto midpoint = [&](double t_mid) -> const std::vector<double>& {
+    integ.interpolate(t_mid, ym);
+    sys.evaluate_at(t_mid, ym, em);
+    powers_of(v, em, powers_mid);
+    return powers_mid;
+  };
   sys.evaluate_at(0.0, y, e);
   look(0.0, e);
   const double stored_start = stored_energies(v, y, e).total();
-  Powers p_a = Powers::of(v, e);
-  double t_a = 0.0;
-  const auto integrate_to = [&](double b, const Powers& p_b) {
-    if (!(b > t_a)) return;
-    const double mid = 0.5 * (t_a + b);
-    integ.interpolate(mid, ym);
-    sys.evaluate_at(mid, ym, em);
-    const Powers p_m = Powers::of(v, em);
-    const double w = (b - t_a) / 6.0;
-    for (std::size_t i = 0; i < J.size(); ++i) J[i] += w * (p_a.W[i] + 4.0 * p_m.W[i] + p_b.W[i]);
-    for (std::size_t j = 0; j < N; ++j) damper_J[j] += w * (p_a.damper_W[j] + 4.0 * p_m.damper_W[j] + p_b.damper_W[j]);
-    t_a = b;
-    p_a = p_b;
-  };
+  PowerQuadrature energy;
+  powers_of(v, e, powers);
+  energy.start(0.0, powers);
 
   emit(0.0);
   const std::size_t per = sys.roots_per_station();
@@ -301,9 +360,11 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
     std::copy(integ.state().begin(), integ.state().end(), ys.begin());
     sys.evaluate_at(t, ys, e);
     look(t, e);
-    integrate_to(t, Powers::of(v, e));
+    powers_of(v, e, powers);
+    energy.advance(t, powers, midpoint);
     if (end == StepEnd::stop) break;
     if (end != StepEnd::root) continue;
+    energy.cut();  // an event: a kink or jump of the powers at t
     const std::span<const int> found = integ.roots_found();
     bool restart = false;
     for (std::size_t j = 0; j < N; ++j) {
@@ -335,12 +396,15 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
       res.valve_events += count;
     }
     if (restart) integ.restart(ys);
+    powers_of(v, e, powers);  // the powers at t with the memories after the events
+    energy.advance(t, powers, midpoint);
   }
 
   // Energies and the balance.
   sys.evaluate_at(integ.time(), integ.state(), e);
   const double stored_end = stored_energies(v, integ.state(), e).total();
   EnergyBalance& b = res.energy;
+  const std::vector<double>& J = energy.J;
   b.ground_work_J = J[0];
   b.recoil_work_J = J[1];
   b.unit_dissipation_J = J[2];
@@ -355,8 +419,8 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
   const double T = options.duration_s;
   for (std::size_t j = 0; j < N; ++j) {
     StationSummary& s = res.stations[j];
-    s.damper_energy_J = damper_J[j];
-    s.damper_mean_power_W = damper_J[j] / T;
+    s.damper_energy_J = J[kVehiclePowers + j];
+    s.damper_mean_power_W = J[kVehiclePowers + j] / T;
     s.lift_off_fraction = res.t_s.empty() ? 0.0 : static_cast<double>(lifted[j]) / static_cast<double>(res.t_s.size());
   }
   res.steps = integ.steps();

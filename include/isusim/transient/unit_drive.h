@@ -83,6 +83,16 @@ struct EnergyIntegrals {
   }
 };
 
+/// Points before b in the quartic of the energy integrals (EnergyQuadrature).
+inline constexpr std::size_t kQuarticHistory = 4;
+
+/// The weights w of the integral over [t[3], b] of the quartic through values
+/// at the times t[0] < ... < t[3] and b: the integral is sum_i w[i] p(t[i]) +
+/// w[4] p(b). False (no weights) unless every gap between the points lies
+/// within a factor 4 of b - t[3].
+bool quartic_quadrature_weights(std::span<const double, kQuarticHistory> t, double b,
+                                std::array<double, kQuarticHistory + 1>& w);
+
 /// The energy integrals advanced along a solution from one return of the
 /// integrator to the next (docs/model.md §11, "Energy balance"). Over [a, b]:
 /// the quartic through the powers at b, at a and at the three returns before
@@ -119,7 +129,7 @@ class EnergyQuadrature {
   EnergyIntegrals energy;
 
  private:
-  static constexpr std::size_t kHistory = 4;  ///< points before b in the interpolating polynomial
+  static constexpr std::size_t kHistory = kQuarticHistory;
   bool add_from_history(double b_s, const std::array<double, 5>& pb);
   void push(double t_s, const std::array<double, 5>& p);
   std::array<double, kHistory> t_{};          ///< the last points, oldest first
