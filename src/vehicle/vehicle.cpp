@@ -63,14 +63,24 @@ VehicleModel make_vehicle(const VehicleConfig& c) {
 
 std::size_t unit_index(const VehicleModel& v, std::size_t j) { return 4 + 2 * v.stations + v.unit_states * j; }
 
-GroundPoint ground_at(const VehicleModel& v, const Excitation& ex, std::size_t j, double t, double theta,
-                      double theta_rate) {
+namespace {
+
+// ground_at with the pitch's cosine and sine given (one evaluation computes them once for all stations).
+GroundPoint ground_at_pitch(const VehicleModel& v, const Excitation& ex, std::size_t j, double t, double cos_theta,
+                            double sin_theta, double theta_rate) {
   if (ex.profile == nullptr) return {};
   const double x_j = v.config.vehicle.stations_m[j];
-  const double x = ex.start_x_m + ex.speed_m_s * t + x_j * std::cos(theta);
+  const double x = ex.start_x_m + ex.speed_m_s * t + x_j * cos_theta;
   const double L = v.config.vehicle.contact_length_m;
   const terrain::Profile::Contact c = ex.smooth_ground ? ex.profile->smooth_contact(x, L) : ex.profile->contact(x, L);
-  return {c.height_m, c.slope * (ex.speed_m_s - x_j * std::sin(theta) * theta_rate)};
+  return {c.height_m, c.slope * (ex.speed_m_s - x_j * sin_theta * theta_rate)};
+}
+
+}  // namespace
+
+GroundPoint ground_at(const VehicleModel& v, const Excitation& ex, std::size_t j, double t, double theta,
+                      double theta_rate) {
+  return ground_at_pitch(v, ex, j, t, std::cos(theta), std::sin(theta), theta_rate);
 }
 
 StopForce stop_force(const VehicleModel& v, double W, double W_dot) {
@@ -143,7 +153,7 @@ void evaluate(const VehicleModel& v, const Excitation& ex, double t, std::span<c
     o.stop = stop_force(v, o.W_D_m, o.W_D_dot_m_s);
     o.stop_force_N = o.stop.force_N;
     o.stop_contact = o.stop.contact;
-    const GroundPoint g = ground_at(v, ex, j, t, th, th_dot);
+    const GroundPoint g = ground_at_pitch(v, ex, j, t, c, s, th_dot);
     o.ground_m = g.height_m;
     o.ground_rate_m_s = g.rate_m_s;
     o.pad = pad_force(v, g.height_m - z_w + v.pad_preload_m, g.rate_m_s - z_w_dot);
