@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "isusim/core/error.h"
 
@@ -20,8 +21,11 @@ namespace isusim {
 namespace detail {
 
 // LU factors with partial pivoting of the n x n row-major matrix a, in place
-// (LAPACK's getrf convention: row c swapped with piv[c] at step c); false if singular.
-bool lu_factor(double* a, std::size_t n, std::size_t* piv) {
+// (LAPACK's getrf convention: row c swapped with piv[c] at step c); false if
+// singular. N > 0: n = N known at compile time (the same operations).
+template <std::size_t N = 0>
+bool lu_factor(double* a, std::size_t n_runtime, std::size_t* piv) {
+  const std::size_t n = N > 0 ? N : n_runtime;
   for (std::size_t c = 0; c < n; ++c) {
     std::size_t p = c;
     for (std::size_t r = c + 1; r < n; ++r) {
@@ -43,7 +47,9 @@ bool lu_factor(double* a, std::size_t n, std::size_t* piv) {
 }
 
 // Solves with lu_factor's factors; x has n entries `stride` apart.
-void lu_solve(const double* a, std::size_t n, const std::size_t* piv, double* x, std::size_t stride) {
+template <std::size_t N = 0>
+void lu_solve(const double* a, std::size_t n_runtime, const std::size_t* piv, double* x, std::size_t stride) {
+  const std::size_t n = N > 0 ? N : n_runtime;
   for (std::size_t c = 0; c < n; ++c) {
     if (piv[c] != c) std::swap(x[c * stride], x[piv[c] * stride]);
   }
@@ -77,6 +83,7 @@ struct BlockSolver {
   std::vector<std::size_t> piv_S;
   std::vector<double> c;           // scratch: the blocks' partial solutions
   std::vector<double> r;           // scratch: the border's
+  std::size_t uniform = 0;         // the size every block has, else 0
 
   BlockSolver(const std::vector<std::size_t>& block_of) {
     std::vector<std::size_t> ids;
@@ -102,20 +109,26 @@ struct BlockSolver {
       b.M_Bk.resize(nB * nk);
       largest += nk;
     }
+    uniform = blocks.empty() ? 0 : blocks.front().index.size();
+    for (const Block& b : blocks) {
+      if (b.index.size() != uniform) uniform = 0;
+    }
     S.resize(nB * nB);
     piv_S.resize(nB);
     c.resize(largest);
     r.resize(nB);
   }
 
-  int setup(SUNMatrix A) {
+  // NK, NB > 0: every block has NK states and the border NB (the same operations, sizes known at compile time).
+  template <std::size_t NK, std::size_t NB>
+  int setup_sized(SUNMatrix A) {
     sunrealtype** col = SUNDenseMatrix_Cols(A);  // col[k][i] = M(i, k)
-    const std::size_t nB = border.size();
+    const std::size_t nB = NB > 0 ? NB : border.size();
     for (std::size_t a = 0; a < nB; ++a) {
       for (std::size_t b = 0; b < nB; ++b) S[a * nB + b] = col[border[b]][border[a]];
     }
     for (Block& k : blocks) {
-      const std::size_t nk = k.index.size();
+      const std::size_t nk = NK > 0 ? NK : k.index.size();
       for (std::size_t i = 0; i < nk; ++i) {
         for (std::size_t j = 0; j < nk; ++j) k.lu[i * nk + j] = col[k.index[j]][k.index[i]];
         for (std::size_t b = 0; b < nB; ++b) k.X[i * nB + b] = col[border[b]][k.index[i]];
@@ -123,8 +136,8 @@ struct BlockSolver {
       for (std::size_t a = 0; a < nB; ++a) {
         for (std::size_t j = 0; j < nk; ++j) k.M_Bk[a * nk + j] = col[k.index[j]][border[a]];
       }
-      if (!lu_factor(k.lu.data(), nk, k.piv.data())) return SUNLS_LUFACT_FAIL;
-      for (std::size_t b = 0; b < nB; ++b) lu_solve(k.lu.data(), nk, k.piv.data(), k.X.data() + b, nB);
+      if (!lu_factor<NK>(k.lu.data(), nk, k.piv.data())) return SUNLS_LUFACT_FAIL;
+      for (std::size_t b = 0; b < nB; ++b) lu_solve<NK>(k.lu.data(), nk, k.piv.data(), k.X.data() + b, nB);
       for (std::size_t a = 0; a < nB; ++a) {
         for (std::size_t b = 0; b < nB; ++b) {
           double s = 0;
@@ -133,19 +146,20 @@ struct BlockSolver {
         }
       }
     }
-    if (nB > 0 && !lu_factor(S.data(), nB, piv_S.data())) return SUNLS_LUFACT_FAIL;
+    if (nB > 0 && !lu_factor<NB>(S.data(), nB, piv_S.data())) return SUNLS_LUFACT_FAIL;
     return SUNLS_SUCCESS;
   }
 
-  void solve(const double* b, double* x) {
-    const std::size_t nB = border.size();
+  template <std::size_t NK, std::size_t NB>
+  void solve_sized(const double* b, double* x) {
+    const std::size_t nB = NB > 0 ? NB : border.size();
     for (std::size_t a = 0; a < nB; ++a) r[a] = b[border[a]];
     std::size_t offset = 0;
     for (Block& k : blocks) {
-      const std::size_t nk = k.index.size();
+      const std::size_t nk = NK > 0 ? NK : k.index.size();
       double* ck = c.data() + offset;
       for (std::size_t i = 0; i < nk; ++i) ck[i] = b[k.index[i]];
-      lu_solve(k.lu.data(), nk, k.piv.data(), ck, 1);
+      lu_solve<NK>(k.lu.data(), nk, k.piv.data(), ck, 1);
       for (std::size_t a = 0; a < nB; ++a) {
         double s = 0;
         for (std::size_t j = 0; j < nk; ++j) s += k.M_Bk[a * nk + j] * ck[j];
@@ -153,10 +167,10 @@ struct BlockSolver {
       }
       offset += nk;
     }
-    if (nB > 0) lu_solve(S.data(), nB, piv_S.data(), r.data(), 1);
+    if (nB > 0) lu_solve<NB>(S.data(), nB, piv_S.data(), r.data(), 1);
     offset = 0;
     for (Block& k : blocks) {
-      const std::size_t nk = k.index.size();
+      const std::size_t nk = NK > 0 ? NK : k.index.size();
       const double* ck = c.data() + offset;
       for (std::size_t i = 0; i < nk; ++i) {
         double s = ck[i];
@@ -166,6 +180,27 @@ struct BlockSolver {
       offset += nk;
     }
     for (std::size_t a = 0; a < nB; ++a) x[border[a]] = r[a];
+  }
+
+  // The sizes of the vehicle's stations (a wheel and a unit of 0, 2 or 3
+  // states) and its hull (4) at compile time, any other at run time.
+  template <class F>
+  auto sized(F&& f) {
+    if (border.size() == 4) {
+      switch (uniform) {
+        case 2: return f(std::integral_constant<std::size_t, 2>{}, std::integral_constant<std::size_t, 4>{});
+        case 4: return f(std::integral_constant<std::size_t, 4>{}, std::integral_constant<std::size_t, 4>{});
+        case 5: return f(std::integral_constant<std::size_t, 5>{}, std::integral_constant<std::size_t, 4>{});
+        default: break;
+      }
+    }
+    return f(std::integral_constant<std::size_t, 0>{}, std::integral_constant<std::size_t, 0>{});
+  }
+  int setup(SUNMatrix A) {
+    return sized([&](auto nk, auto nb) { return setup_sized<decltype(nk)::value, decltype(nb)::value>(A); });
+  }
+  void solve(const double* b, double* x) {
+    sized([&](auto nk, auto nb) { solve_sized<decltype(nk)::value, decltype(nb)::value>(b, x); });
   }
 };
 
