@@ -596,7 +596,9 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options, doub
     throw NumericalError("time integration: cannot allocate the vectors");
   }
   N_VEnableFusedOps_Serial(m.y, 1);  // fewer calls per step for a small system
-  if (options.small_vector_kernels) kernels::install(m.y);
+  if (options.small_vector_kernels) {
+    for (N_Vector v : {m.y, m.abstol, m.ewt, m.ftemp, m.slope}) kernels::install(v);  // also the dense output's
+  }
   std::copy(y0.begin(), y0.end(), m.view(m.y).begin());
   std::copy(options.absolute_tolerances.begin(), options.absolute_tolerances.end(), m.view(m.abstol).begin());
   m.cvode = CVodeCreate(CV_BDF, m.context);
