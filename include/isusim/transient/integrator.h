@@ -79,8 +79,9 @@ struct IntegratorOptions {
   /// columns are zero and are not differenced. 0: all.
   std::size_t coupled_states = 0;
   /// The serial vectors' hottest operations (linear sums, scaling, weighted
-  /// norms, the fused combinations) as plain loops instead of SUNDIALS'
-  /// dispatching kernels: the same arithmetic case by case, so the same bits
+  /// norms, the fused combinations) and the dense Newton matrix's copy and
+  /// I + c A as plain loops instead of SUNDIALS' dispatching kernels and
+  /// element-by-element loops: the same arithmetic case by case, so the same bits
   /// and the same steps (a test compares), at a fraction of the instructions
   /// for a system of a few states.
   bool small_vector_kernels = false;
