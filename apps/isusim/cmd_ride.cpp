@@ -3,6 +3,8 @@
 // modes, the mobility curve against RMS roughness, half-round obstacles and
 // the gun's recoil (studies/vehicle_study.h).
 #include <algorithm>
+#include <cstdio>
+#include <fmt/format.h>
 #include <memory>
 #include <string>
 #include <thread>
@@ -40,12 +42,31 @@ void add_threads_options(CLI::App* cmd, RunOptions& r, const std::string& over) 
   cmd->add_flag("--quiet", r.quiet, "no progress on stderr");
 }
 
+// The runs whose energy balance does not close (the summary's
+// energy_balance_open), said on stderr whatever --quiet: their integration
+// error is beyond the studies' accuracy.
+void warn_open_energy_balance(const char* command, const StudyResult& out) {
+  const auto& open = out.summary.at("energy_balance_open");
+  if (open.empty()) return;
+  std::string runs;
+  for (const auto& r : open) {
+    runs += fmt::format("{}{} ({:.2g})", runs.empty() ? "" : ", ", r.at("run").get<std::string>(),
+                        r.at("energy_balance_relative").get<double>());
+  }
+  fmt::print(stderr,
+             "isusim {}: warning: the energy balance does not close to {:g} of the work in {} run(s): {}. "
+             "The integration error is large there (typically the wheels off the ground and the stops hit); "
+             "run those cases again with a smaller simulation.relative_tolerance (docs/model.md §14)\n",
+             command, kEnergyBalanceLimit, open.size(), runs);
+}
+
 // Runs a study with the progress shown (unless --quiet or --json) and writes its files.
 template <class Study>
 void run_with_progress(const CommonOptions& opts, const RunOptions& r, const char* command, Study study) {
   Progress p(command, "runs", r.quiet || opts.json);
   StudyResult out = study(progress_of(p));
   p.finish();
+  warn_open_energy_balance(command, out);
   finish(opts, command, out);
 }
 
@@ -144,7 +165,9 @@ void add_fire_command(CLI::App& app) {
   cmd->add_option("--duration", *duration, "time simulated from the shot (the default lets the built-in vehicle's pitch settle to 5 %)")->capture_default_str();
   cmd->callback([=]() {
     const VehicleConfig c = load_config(*opts).resolve_vehicle();
-    finish(*opts, "fire", fire_study(c, parse_option_quantity(*duration, units::Dimension::time, "--duration")));
+    const StudyResult out = fire_study(c, parse_option_quantity(*duration, units::Dimension::time, "--duration"));
+    warn_open_energy_balance("fire", out);
+    finish(*opts, "fire", out);
   });
 }
 

@@ -1599,7 +1599,20 @@ def _run_ride_study(args, argv: Sequence[str], study: dict) -> int:
         sys.stdout.flush()
     else:
         _print_summary({k: v for k, v in run_.summary.items() if k != "rows"}, run_.files, False)
+    _warn_open_energy_balance(study["kind"], run_.summary)
     return _plot_after(args, run_.exit_status)
+
+
+def _warn_open_energy_balance(command: str, summary: dict) -> None:
+    """The runs whose energy balance does not close (energy_balance_open), said on stderr as `isusim` says them."""
+    open_runs = summary.get("energy_balance_open") or []
+    if not open_runs:
+        return
+    runs = ", ".join(f"{r['run']} ({r['energy_balance_relative']:.2g})" for r in open_runs)
+    print(f"isusim {command}: warning: the energy balance does not close to {summary['energy_balance_limit']:g} of "
+          f"the work in {len(open_runs)} run(s): {runs}. The integration error is large there (typically the wheels "
+          f"off the ground and the stops hit); run those cases again with a smaller simulation.relative_tolerance "
+          f"(docs/model.md §14)", file=sys.stderr)
 
 
 def run_ride_command(args, argv: Sequence[str]) -> int:

@@ -148,6 +148,19 @@ json vehicle_json(const VehicleModel& v) {
 
 std::string speed_text(double v) { return fmt::format("{:.4g} km/h", v * 3.6); }
 
+// The runs whose energy balance does not close to kEnergyBalanceLimit
+// (docs/model.md §14, "Energy balance"): the summary's energy_balance_limit
+// and energy_balance_open (each run named, with its residual; empty when
+// every run closes).
+void add_energy_closure(json& summary, const std::vector<std::pair<std::string, double>>& runs) {
+  json open = json::array();
+  for (const auto& [run, residual] : runs) {
+    if (!(residual <= kEnergyBalanceLimit)) open.push_back(json{{"run", run}, {"energy_balance_relative", residual}});
+  }
+  summary["energy_balance_limit"] = kEnergyBalanceLimit;
+  summary["energy_balance_open"] = std::move(open);
+}
+
 }  // namespace
 
 std::optional<double> crossing(const std::vector<double>& x, const std::vector<double>& y, double limit) {
@@ -316,6 +329,9 @@ StudyResult ride_result(const RidePlan& plan, const std::vector<RideMetrics>& ro
                                           limit, speed_text(xs.back()));
   }
   s["rows"] = jrows;
+  std::vector<std::pair<std::string, double>> closure;
+  for (const RideMetrics& m : rows) closure.emplace_back(speed_text(m.speed_m_s), m.energy_balance_relative);
+  add_energy_closure(s, closure);
   out.tables["ride"] = std::move(t);
   out.tables["units"] = std::move(u);
   if (record) {
@@ -367,6 +383,12 @@ StudyResult ride_limit_result(const RidePlan& plan, const std::vector<RideMetric
   out.summary["ride_limit"] = curve;
   out.summary["note"] = "ride_limiting_speed_m_s is null where the absorbed power does not cross the limit within the "
                         "speeds run (ride_limit_note: below or above the speeds run)";
+  std::vector<std::pair<std::string, double>> closure;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    closure.emplace_back(fmt::format("{} at {}", courses[i / speeds.size()].spec.text, speed_text(speeds[i % speeds.size()])),
+                         rows[i].energy_balance_relative);
+  }
+  add_energy_closure(out.summary, closure);
   out.tables["ride"] = std::move(t);
   out.tables["ride_limit"] = std::move(lim);
   return out;
@@ -564,6 +586,12 @@ StudyResult obstacle_study(const VehicleConfig& c, const std::vector<double>& he
   out.summary["obstacles"] = per;
   out.summary["note"] = "shock_limiting_speed_m_s is null where the peak does not cross the limit within the speeds run "
                         "(at or above it already at the lowest speed, or below it at the highest)";
+  std::vector<std::pair<std::string, double>> closure;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    closure.emplace_back(fmt::format("{} at {}", courses[i / speeds.size()].spec.text, speed_text(speeds[i % speeds.size()])),
+                         rows[i].energy_balance_relative);
+  }
+  add_energy_closure(out.summary, closure);
   out.tables["obstacle"] = std::move(t);
   return out;
 }
@@ -634,6 +662,7 @@ StudyResult fire_study(const VehicleConfig& c, double duration) {
   s["stations"] = st;
   s["energy_balance_relative"] = r.energy.relative_residual;
   s["recoil_work_J"] = r.energy.recoil_work_J;
+  add_energy_closure(s, {{"the shot", r.energy.relative_residual}});
   s["steps"] = r.steps;
   out.tables["fire"] = std::move(t);
   return out;

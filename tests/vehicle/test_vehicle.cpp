@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/format.h>
 #include <string>
+#include <vector>
 
 #include "isusim/config/config.h"
 #include "isusim/core/conventions.h"
@@ -144,4 +146,33 @@ TEST(Vehicle, RecoilBalancedAndPitchesTheNoseUp) {
   }
   EXPECT_GT(first, 0.0);
   EXPECT_GT(r.energy.recoil_work_J, 0.0);
+}
+
+// The studies name every run whose energy balance does not close to the
+// studies' accuracy (1e-4 of the work: the conservation law as the runs'
+// own error estimate) and no other: a tolerance of 1e-2 leaves the balance
+// open by percent, the default closes it on the same course.
+TEST(Vehicle, StudiesNameTheRunsWhoseEnergyBalanceStaysOpen) {
+  terrain::CourseOptions o;
+  o.length_m = 8.0;
+  o.seed = 7;
+  const terrain::Course course = terrain::make_course("iso8608:E", o);
+  const std::vector<double> speeds{4.0, 9.0};
+  const auto open_runs = [&](const VehicleConfig& c) {
+    const StudyResult r = ride_study(c, course, speeds, 2);
+    EXPECT_DOUBLE_EQ(r.summary.at("energy_balance_limit").get<double>(), 1e-4);
+    std::vector<std::string> beyond;  // from the rows themselves
+    for (const auto& row : r.summary.at("rows")) {
+      if (row.at("energy_balance_relative").get<double>() > 1e-4) {
+        beyond.push_back(fmt::format("{:.4g} km/h", row.at("speed_m_s").get<double>() * 3.6));
+      }
+    }
+    std::vector<std::string> named;
+    for (const auto& run : r.summary.at("energy_balance_open")) named.push_back(run.at("run").get<std::string>());
+    EXPECT_EQ(named, beyond);
+    return named;
+  };
+  EXPECT_EQ(open_runs(builtin({"simulation.relative_tolerance=1e-2"})),
+            (std::vector<std::string>{"14.4 km/h", "32.4 km/h"}));
+  EXPECT_TRUE(open_runs(builtin()).empty());
 }

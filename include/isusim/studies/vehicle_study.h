@@ -43,6 +43,11 @@ struct RideMetrics {
   std::vector<vehicle::StationSummary> stations;
 };
 
+/// The relative residual of the energy balance within which a run counts as
+/// closed (docs/model.md §14, "Energy balance"); the vehicle studies list the
+/// runs beyond it in energy_balance_open.
+inline constexpr double kEnergyBalanceLimit = 1e-4;
+
 /// Drives the course at one speed: the front wheel starts at the course's
 /// first knot, the run ends when the rear wheel leaves its last.
 /// `keep_series`: the result's series are kept too.
