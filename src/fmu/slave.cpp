@@ -167,7 +167,7 @@ StepReport Slave::do_step(double t, double h) {
     std::vector<double> ym(n);
     std::vector<double> rates(n);
     EnergyQuadrature quad;
-    quad.energy = state_.energy;
+    quad.set_energy(state_.energy);
     quad.start(t_k, drive.evaluate(t_k, state_.y).powers);
     const auto midpoint = [&](double tm) {
       integ.interpolate(tm, ym);
@@ -214,7 +214,7 @@ StepReport Slave::do_step(double t, double h) {
     state_.t_s = integ.time();
     state_.y = ys;
     state_.memory = drive.memory;
-    state_.energy = quad.energy;
+    state_.energy = quad.energy();
     state_.step_start_s = t_k;
     state_.step_W_D_m = W0;
     state_.step_W_D_dot_m_s = v0;

@@ -172,7 +172,7 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   look(t0, e0);
   quad.start(t0, e0.powers);
   if (window_start <= t0) {
-    energy_at_window = quad.energy;
+    energy_at_window = quad.energy();
     y_window = y;
   }
   const auto midpoint = [&](double t) {
@@ -184,7 +184,7 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
       y_window.resize(n);
       integ.interpolate(window_start, y_window);
       quad.advance(window_start, drive.evaluate(window_start, y_window).powers, midpoint);
-      energy_at_window = quad.energy;
+      energy_at_window = quad.energy();
     }
     quad.advance(b, p_b, midpoint);
   };
@@ -235,7 +235,7 @@ TransientResult run_transient(const HydraulicModel& m, const WheelInput& motion,
   // The energies over the window, and the stored energies at its ends.
   const std::span<const double> y_end = integ.state();
   if (y_window.empty()) y_window.assign(y_end.begin(), y_end.end());
-  const auto in_window = [&](std::size_t i) { return quad.energy.J[i] - energy_at_window.J[i]; };
+  const auto in_window = [&](std::size_t i) { return quad.energy().J[i] - energy_at_window.J[i]; };
   sum.energy_J = in_window(0);
   sum.damper_dissipation_J = in_window(1);
   sum.friction_dissipation_J = in_window(2);

@@ -90,30 +90,6 @@ bool apply_valve_events(const HydraulicModel& m, ValveMemory& memory, double t, 
   }
 }
 
-void EnergyQuadrature::start(double t, const UnitPowers& p) {
-  count_ = 0;
-  push(t, EnergyIntegrals::of(p));
-}
-
-void EnergyQuadrature::cut() {
-  t_[0] = t_[count_ - 1];
-  p_[0] = p_[count_ - 1];
-  count_ = 1;
-}
-
-void EnergyQuadrature::push(double t, const std::array<double, 5>& p) {
-  if (count_ == t_.size()) {
-    for (std::size_t i = 0; i + 1 < count_; ++i) {
-      t_[i] = t_[i + 1];
-      p_[i] = p_[i + 1];
-    }
-    --count_;
-  }
-  t_[count_] = t;
-  p_[count_] = p;
-  ++count_;
-}
-
 bool quartic_quadrature_weights(std::span<const double, kQuarticHistory> t, double b,
                                 std::array<double, kQuarticHistory + 1>& w) {
   constexpr std::size_t K = kQuarticHistory + 1;  // the interpolation points: the history and b
@@ -151,18 +127,6 @@ bool quartic_quadrature_weights(std::span<const double, kQuarticHistory> t, doub
       if (j != i) den *= x[i] - x[j];
     }
     w[i] /= den;
-  }
-  return true;
-}
-
-bool EnergyQuadrature::add_from_history(double b, const std::array<double, 5>& pb) {
-  if (count_ < kHistory) return false;
-  std::array<double, kHistory + 1> w{};
-  if (!quartic_quadrature_weights(t_, b, w)) return false;
-  for (std::size_t k = 0; k < pb.size(); ++k) {
-    double sum = w[kHistory] * pb[k];
-    for (std::size_t i = 0; i < kHistory; ++i) sum += w[i] * p_[i][k];
-    energy.J[k] += sum;
   }
   return true;
 }

@@ -1,7 +1,6 @@
 #include "isusim/vehicle/simulate.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <functional>
@@ -139,67 +138,6 @@ void powers_of(const VehicleModel& v, const VehicleEvaluation& e, std::vector<do
                                       : v.linear_damping_N_s_m * e.stations[j].W_D_dot_m_s * e.stations[j].W_D_dot_m_s;
   }
 }
-
-// The energies along the solution from one return of the integrator to the
-// next (docs/model.md §14, "Energy balance"): over [a, b] the quartic through
-// the powers at b, at a and at the three returns before a where those lie on
-// one smooth piece (transient/unit_drive.h, quartic_quadrature_weights), else
-// Simpson's rule with the powers at the midpoint.
-class PowerQuadrature {
- public:
-  void start(double t, const std::vector<double>& p) {
-    J.assign(p.size(), 0.0);
-    count_ = 0;
-    push(t, p);
-  }
-  /// A point where the powers may have a kink or jump (an event): nothing before it is used.
-  void cut() {
-    if (count_ > 1) {
-      std::swap(t_[0], t_[count_ - 1]);
-      std::swap(p_[0], p_[count_ - 1]);
-    }
-    count_ = 1;
-  }
-  /// Advances to b > time(), else only replaces the powers at time().
-  template <class Midpoint>
-  void advance(double b, const std::vector<double>& pb, Midpoint&& midpoint) {
-    const double a = t_[count_ - 1];
-    if (!(b > a)) {
-      p_[count_ - 1] = pb;
-      return;
-    }
-    std::array<double, kQuarticHistory + 1> w{};
-    if (count_ == kQuarticHistory && quartic_quadrature_weights(t_, b, w)) {
-      for (std::size_t k = 0; k < J.size(); ++k) {
-        double sum = w[kQuarticHistory] * pb[k];
-        for (std::size_t i = 0; i < kQuarticHistory; ++i) sum += w[i] * p_[i][k];
-        J[k] += sum;
-      }
-    } else {
-      const std::vector<double>& pm = midpoint(0.5 * (a + b));
-      const double h6 = (b - a) / 6.0;
-      for (std::size_t k = 0; k < J.size(); ++k) J[k] += h6 * (p_[count_ - 1][k] + 4.0 * pm[k] + pb[k]);
-    }
-    push(b, pb);
-  }
-  double time() const { return t_[count_ - 1]; }
-  std::vector<double> J;
-
- private:
-  void push(double t, const std::vector<double>& p) {
-    if (count_ == kQuarticHistory) {
-      std::rotate(t_.begin(), t_.begin() + 1, t_.end());
-      std::rotate(p_.begin(), p_.begin() + 1, p_.end());
-      --count_;
-    }
-    t_[count_] = t;
-    p_[count_] = p;  // reuses the storage rotated out
-    ++count_;
-  }
-  std::array<double, kQuarticHistory> t_{};
-  std::array<std::vector<double>, kQuarticHistory> p_{};
-  std::size_t count_ = 0;
-};
 
 void check_finite(double t, std::span<const double> y) {
   for (const double x : y) {
@@ -342,7 +280,8 @@ SimulationResult simulate(const VehicleModel& v, const Excitation& ex, const Sim
   sys.evaluate_at(0.0, y, e);
   look(0.0, e);
   const double stored_start = stored_energies(v, y, e).total();
-  PowerQuadrature energy;
+  // The energies along the solution (docs/model.md §14, "Energy balance").
+  PowerQuadrature<std::vector<double>> energy;
   powers_of(v, e, powers);
   energy.start(0.0, powers);
 

@@ -5,6 +5,7 @@
 // the energy integrals along the computed solution.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <limits>
@@ -83,7 +84,7 @@ struct EnergyIntegrals {
   }
 };
 
-/// Points before b in the quartic of the energy integrals (EnergyQuadrature).
+/// Points before b in the quartic of the energy integrals (PowerQuadrature).
 inline constexpr std::size_t kQuarticHistory = 4;
 
 /// The weights w of the integral over [t[3], b] of the quartic through values
@@ -93,48 +94,97 @@ inline constexpr std::size_t kQuarticHistory = 4;
 bool quartic_quadrature_weights(std::span<const double, kQuarticHistory> t, double b,
                                 std::array<double, kQuarticHistory + 1>& w);
 
-/// The energy integrals advanced along a solution from one return of the
-/// integrator to the next (docs/model.md §11, "Energy balance"). Over [a, b]:
-/// the quartic through the powers at b, at a and at the three returns before
-/// a, integrated exactly, where those points lie on the same smooth piece of
-/// the solution (no restart, breakpoint of the motion or valve event between
-/// them) and are spaced like the step (each gap within a factor 4 of b - a);
-/// else Simpson's rule with the powers at the midpoint. The quartic needs no
-/// evaluation of the unit beyond those at the returns.
-class EnergyQuadrature {
+/// Integrals of powers advanced along a solution from one return of the
+/// integrator to the next (docs/model.md §11, "Energy balance"), for any set
+/// of powers `Values` (a std::array or std::vector of doubles): the single
+/// unit's and the vehicle's. Over [a, b]: the quartic through the powers at b,
+/// at a and at the three returns before a, integrated exactly, where those
+/// points lie on the same smooth piece of the solution (no restart,
+/// breakpoint of the motion or event between them) and are spaced like the
+/// step (each gap within a factor 4 of b - a); else Simpson's rule with the
+/// powers at the midpoint. The quartic needs no evaluation beyond those at the
+/// returns.
+template <class Values>
+class PowerQuadrature {
  public:
-  /// A start at t with powers p: nothing before it is used.
-  void start(double t_s, const UnitPowers& p);
-  /// The solution restarted at the last point: the points before it are not used.
-  void cut();
+  /// A start at t with powers p: nothing before it is used. The integrals J
+  /// are kept (a vector is sized to p with zeros the first time).
+  void start(double t_s, const Values& p) {
+    if constexpr (requires { J.assign(p.size(), 0.0); }) {
+      if (J.size() != p.size()) J.assign(p.size(), 0.0);
+    }
+    count_ = 0;
+    push(t_s, p);
+  }
+  /// A point where the powers may have a kink or jump (a restart, an event):
+  /// the points before it are not used.
+  void cut() {
+    if (count_ > 1) {
+      std::swap(t_[0], t_[count_ - 1]);
+      std::swap(p_[0], p_[count_ - 1]);
+    }
+    count_ = 1;
+  }
   /// Advances to b > time() (else only the powers at time() are replaced);
   /// `midpoint(t)` gives the powers at t = (time() + b) / 2 when Simpson's rule is needed.
   template <class Midpoint>
-  void advance(double b_s, const UnitPowers& pb, Midpoint&& midpoint) {
-    const std::array<double, 5> P = EnergyIntegrals::of(pb);
+  void advance(double b_s, const Values& pb, Midpoint&& midpoint) {
     const double a = t_[count_ - 1];
     if (!(b_s > a)) {
-      p_[count_ - 1] = P;
+      p_[count_ - 1] = pb;
       return;
     }
-    if (!add_from_history(b_s, P)) {
-      const std::array<double, 5> M = EnergyIntegrals::of(midpoint(0.5 * (a + b_s)));
-      const double w = (b_s - a) / 6.0;
-      for (std::size_t i = 0; i < P.size(); ++i) energy.J[i] += w * (p_[count_ - 1][i] + 4.0 * M[i] + P[i]);
+    std::array<double, kQuarticHistory + 1> w{};
+    if (count_ == kQuarticHistory && quartic_quadrature_weights(t_, b_s, w)) {
+      for (std::size_t k = 0; k < pb.size(); ++k) {
+        double sum = w[kQuarticHistory] * pb[k];
+        for (std::size_t i = 0; i < kQuarticHistory; ++i) sum += w[i] * p_[i][k];
+        J[k] += sum;
+      }
+    } else {
+      const auto& pm = midpoint(0.5 * (a + b_s));
+      const double h6 = (b_s - a) / 6.0;
+      for (std::size_t k = 0; k < pb.size(); ++k) J[k] += h6 * (p_[count_ - 1][k] + 4.0 * pm[k] + pb[k]);
     }
-    push(b_s, P);
+    push(b_s, pb);
   }
   double time() const { return t_[count_ - 1]; }
 
-  EnergyIntegrals energy;
+  Values J{};  ///< the integrals, J
 
  private:
-  static constexpr std::size_t kHistory = kQuarticHistory;
-  bool add_from_history(double b_s, const std::array<double, 5>& pb);
-  void push(double t_s, const std::array<double, 5>& p);
-  std::array<double, kHistory> t_{};          ///< the last points, oldest first
-  std::array<std::array<double, 5>, kHistory> p_{};
+  void push(double t_s, const Values& p) {
+    if (count_ == kQuarticHistory) {
+      std::rotate(t_.begin(), t_.begin() + 1, t_.end());
+      std::rotate(p_.begin(), p_.begin() + 1, p_.end());
+      --count_;
+    }
+    t_[count_] = t_s;
+    p_[count_] = p;  // a vector reuses the storage rotated out
+    ++count_;
+  }
+  std::array<double, kQuarticHistory> t_{};  ///< the last points, oldest first
+  std::array<Values, kQuarticHistory> p_{};
   std::size_t count_ = 0;
+};
+
+/// The single unit's energy integrals (EnergyIntegrals) by PowerQuadrature.
+class EnergyQuadrature {
+ public:
+  void start(double t_s, const UnitPowers& p) { q_.start(t_s, EnergyIntegrals::of(p)); }
+  void cut() { q_.cut(); }
+  /// `midpoint(t)` gives the unit's powers at t.
+  template <class Midpoint>
+  void advance(double b_s, const UnitPowers& pb, Midpoint&& midpoint) {
+    q_.advance(b_s, EnergyIntegrals::of(pb), [&](double t_s) { return EnergyIntegrals::of(midpoint(t_s)); });
+  }
+  double time() const { return q_.time(); }
+  EnergyIntegrals energy() const { return EnergyIntegrals{q_.J}; }
+  /// Continues from integrals already gathered (an FMU's earlier steps).
+  void set_energy(const EnergyIntegrals& e) { q_.J = e.J; }
+
+ private:
+  PowerQuadrature<std::array<double, 5>> q_;
 };
 
 /// @throws NumericalError naming the time if a component of y is not finite.
