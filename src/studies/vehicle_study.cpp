@@ -161,6 +161,17 @@ void add_energy_closure(json& summary, const std::vector<std::pair<std::string, 
   summary["energy_balance_open"] = std::move(open);
 }
 
+// The same for runs of every course at every speed (course-major), each named "COURSE at SPEED".
+void add_energy_closure(json& summary, const std::vector<terrain::Course>& courses, const std::vector<double>& speeds,
+                        const std::vector<RideMetrics>& rows) {
+  std::vector<std::pair<std::string, double>> runs;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    runs.emplace_back(fmt::format("{} at {}", courses[i / speeds.size()].spec.text, speed_text(speeds[i % speeds.size()])),
+                      rows[i].energy_balance_relative);
+  }
+  add_energy_closure(summary, runs);
+}
+
 }  // namespace
 
 std::optional<double> crossing(const std::vector<double>& x, const std::vector<double>& y, double limit) {
@@ -383,12 +394,7 @@ StudyResult ride_limit_result(const RidePlan& plan, const std::vector<RideMetric
   out.summary["ride_limit"] = curve;
   out.summary["note"] = "ride_limiting_speed_m_s is null where the absorbed power does not cross the limit within the "
                         "speeds run (ride_limit_note: below or above the speeds run)";
-  std::vector<std::pair<std::string, double>> closure;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    closure.emplace_back(fmt::format("{} at {}", courses[i / speeds.size()].spec.text, speed_text(speeds[i % speeds.size()])),
-                         rows[i].energy_balance_relative);
-  }
-  add_energy_closure(out.summary, closure);
+  add_energy_closure(out.summary, courses, speeds, rows);
   out.tables["ride"] = std::move(t);
   out.tables["ride_limit"] = std::move(lim);
   return out;
@@ -586,12 +592,7 @@ StudyResult obstacle_study(const VehicleConfig& c, const std::vector<double>& he
   out.summary["obstacles"] = per;
   out.summary["note"] = "shock_limiting_speed_m_s is null where the peak does not cross the limit within the speeds run "
                         "(at or above it already at the lowest speed, or below it at the highest)";
-  std::vector<std::pair<std::string, double>> closure;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    closure.emplace_back(fmt::format("{} at {}", courses[i / speeds.size()].spec.text, speed_text(speeds[i % speeds.size()])),
-                         rows[i].energy_balance_relative);
-  }
-  add_energy_closure(out.summary, closure);
+  add_energy_closure(out.summary, courses, speeds, rows);
   out.tables["obstacle"] = std::move(t);
   return out;
 }
